@@ -1,0 +1,46 @@
+#pragma once
+#include <Eigen/Core>
+
+#include "prepared_scene_impl.hpp"
+#include "ttool/render/render.hpp"
+#include "ttool/render/sample_stream.hpp"
+
+namespace ttool::render {
+
+struct Ray {
+  Eigen::Vector3f origin;
+  Eigen::Vector3f direction;  // unit
+  float t_near = 0.0f;
+  float t_far = 1e30f;
+};
+
+struct Hit {
+  int object = -1;  // Embree geometry id = index into PreparedScene::Impl::objects; -1: miss
+  int primitive = 0;
+  float u = 0.0f;  // barycentrics: p = (1 − u − v) p0 + u p1 + v p2
+  float v = 0.0f;
+  float t = 0.0f;
+};
+
+// Unidirectional path tracing with next-event estimation towards the environment and every area
+// light, combined with BSDF sampling by multiple importance sampling (power heuristic).
+class PathTracer {
+ public:
+  PathTracer(const PreparedScene::Impl& scene, const RenderOptions& options) : scene_(scene), options_(options) {}
+
+  Hit intersect(const Ray& ray) const { return intersect(scene_.scene.get(), ray); }
+  static Hit intersect(RTCScene scene, const Ray& ray);
+  // Traces `count` (≤ packet size) coherent rays with one Embree packet call.
+  void intersect_packet(const Ray* rays, Hit* hits, int count, int packet_size) const;
+
+  // Radiance arriving along a camera ray whose first hit is already known.
+  Rgb radiance(const Ray& camera_ray, const Hit& first_hit, SampleStream& rng) const;
+
+ private:
+  bool occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_far) const;
+
+  const PreparedScene::Impl& scene_;
+  const RenderOptions& options_;
+};
+
+}  // namespace ttool::render
