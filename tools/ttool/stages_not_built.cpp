@@ -4,7 +4,6 @@
 
 namespace ttool::cli {
 
-void register_board(CLI::App& app) { add_not_built(app, "board", "Write a printable marker board and board.yaml", 5); }
 void register_scan(CLI::App& app) { add_not_built(app, "scan", "Photos on a marker board to a metric library model", 5); }
 void register_scale(CLI::App& app) { add_not_built(app, "scale", "Metric scale from the board's markers", 5); }
 void register_mesh(CLI::App& app) { add_not_built(app, "mesh", "Silhouettes and carving to a watertight mesh", 6); }
