@@ -64,13 +64,15 @@ void render_view(const TriangleMesh& mesh, const View& view, cv::Mat& cell) {
     p[i] = view.rotation * mesh.vertices[i];
     box.extend(p[i]);
   }
-  const double margin = 0.08;
+  // The model is fitted between the view's name at the top and its scale bar at the bottom.
+  const int s = kSupersample;
+  const double top = 22.0 * s, bottom = 24.0 * s, side = 0.05 * w;
   const Eigen::Vector3d size = box.sizes().cwiseMax(1e-9);
-  const double scale = std::min(w * (1.0 - 2 * margin) / size.x(), h * (1.0 - 2 * margin) / size.y());
+  const double scale = std::max(1e-9, std::min((w - 2.0 * side) / size.x(), (h - top - bottom) / size.y()));
   const Eigen::Vector3d centre = box.center();
   for (auto& q : p) {
     q.x() = (q.x() - centre.x()) * scale + 0.5 * w;
-    q.y() = (q.y() - centre.y()) * scale + 0.5 * h;
+    q.y() = (q.y() - centre.y()) * scale + top + 0.5 * (h - top - bottom);
   }
 
   // Light from the viewer's upper left; a little ambient so faces turned away stay readable.
@@ -114,7 +116,6 @@ void render_view(const TriangleMesh& mesh, const View& view, cv::Mat& cell) {
   const double bar_mm = scale_bar_length(w / scale);
   const int bar_px = static_cast<int>(std::lround(bar_mm * scale));
   const cv::Scalar ink(40, 40, 40);
-  const int s = kSupersample;
   const cv::Point bar_start(w - bar_px - 12 * s, h - 12 * s);
   cv::line(cell, bar_start, bar_start + cv::Point(bar_px, 0), ink, s, cv::LINE_8);
   cv::line(cell, bar_start + cv::Point(0, -3 * s), bar_start + cv::Point(0, 3 * s), ink, s, cv::LINE_8);
@@ -134,17 +135,40 @@ cv::Mat render_preview(const TriangleMesh& mesh, const PreviewOptions& options) 
   const int s = kSupersample;
   const int line_height = 18;
   const int header = line_height * std::max<int>(kHeaderLines, static_cast<int>(options.text.size())) + 8;
-  const int cell_w = options.width / 2;
-  const int cell_h = std::max(40, (options.height - header) / 2);
+  const int body_h = options.height - header;
+  const int half_w = options.width / 2;
+
+  // A long, slim model (a bit or a bar along z) gets its two side views across the full width,
+  // one above the other, so it is drawn twice as large; the others get a 2×2 grid.
+  const Eigen::AlignedBox3d box = [&] {
+    Eigen::AlignedBox3d b;
+    for (const auto& v : mesh.vertices) b.extend(v);
+    return b;
+  }();
+  const Eigen::Vector3d size = box.sizes();
+  const bool slim = size.z() > 3.0 * std::max(size.x(), size.y());
+  std::vector<cv::Rect> cells;
+  if (slim) {
+    const int row_h = std::max(30, body_h / 4);
+    cells = {{0, header, options.width, row_h},
+             {0, header + row_h, options.width, row_h},
+             {0, header + 2 * row_h, half_w, body_h - 2 * row_h},
+             {half_w, header + 2 * row_h, half_w, body_h - 2 * row_h}};
+  } else {
+    const int row_h = std::max(40, body_h / 2);
+    cells = {{0, header, half_w, row_h},
+             {half_w, header, half_w, row_h},
+             {0, header + row_h, half_w, row_h},
+             {half_w, header + row_h, half_w, row_h}};
+  }
 
   cv::Mat canvas(options.height * s, options.width * s, CV_8UC3, cv::Scalar(250, 250, 250));
   const std::vector<View> views = standard_views();
   for (std::size_t i = 0; i < views.size(); ++i) {
-    const int col = static_cast<int>(i % 2), row = static_cast<int>(i / 2);
-    cv::Mat cell = canvas(cv::Rect(col * cell_w * s, (header + row * cell_h) * s, cell_w * s, cell_h * s));
+    const cv::Rect r(cells[i].x * s, cells[i].y * s, cells[i].width * s, cells[i].height * s);
+    cv::Mat cell = canvas(r);
     render_view(mesh, views[i], cell);
-    cv::rectangle(canvas, cv::Rect(col * cell_w * s, (header + row * cell_h) * s, cell_w * s, cell_h * s),
-                  cv::Scalar(205, 205, 205), s);
+    cv::rectangle(canvas, r, cv::Scalar(205, 205, 205), s);
   }
   for (std::size_t i = 0; i < options.text.size(); ++i) {
     cv::putText(canvas, options.text[i], cv::Point(8 * s, static_cast<int>(line_height * (i + 1)) * s),

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <opencv2/imgproc.hpp>
 #include <string>
 
 #include "test_data.hpp"
@@ -17,6 +18,7 @@
 #include "ttool/mesh/parametric/swept_solid.hpp"
 #include "ttool/mesh/parametric/toolset.hpp"
 #include "ttool/mesh/parametric/typology_registry.hpp"
+#include "ttool/mesh/preview.hpp"
 
 namespace {
 
@@ -332,6 +334,36 @@ TEST(DrillBits, InconsistentParametersNameTheToolAndTheRule) {
   });
   EXPECT_NE(negative.find("paddle_thickness"), std::string::npos) << negative;
   EXPECT_NE(negative.find("positive"), std::string::npos) << negative;
+}
+
+TEST(Preview, DrawsFourShadedViewsWithTextAndIsDeterministic) {
+  const Toolset toolset = read_toolset(paper_recipe());
+  const auto mesh = generate_parametric_tool(resolve_parametric_tool("self_feeding_bit_40_90", &toolset), {});
+  PreviewOptions options;
+  options.text = {"self_feeding_bit_40_90", "diameter 40 mm, length 90 mm"};
+  const cv::Mat image = render_preview(mesh, options);
+  ASSERT_EQ(image.cols, 640);
+  ASSERT_EQ(image.rows, 480);
+  // Each quadrant below the text holds one view: a good share of its pixels is model, and the
+  // model is shaded (several grey levels), not a flat silhouette.
+  const int header = 18 * 2 + 8;
+  for (int q = 0; q < 4; ++q) {
+    const int h = (480 - header) / 2;
+    const cv::Rect cell((q % 2) * 320, header + (q / 2) * h, 320, h);
+    cv::Mat grey;
+    cv::cvtColor(image(cell), grey, cv::COLOR_BGR2GRAY);
+    const double model_share = cv::countNonZero(grey < 235) / static_cast<double>(cell.area());
+    double lo = 0.0, hi = 0.0;
+    cv::minMaxLoc(grey, &lo, &hi, nullptr, nullptr, grey < 235);
+    EXPECT_GT(model_share, 0.05) << "view " << q;
+    EXPECT_GT(hi - lo, 40.0) << "view " << q;
+  }
+  const cv::Mat again = render_preview(mesh, options);
+  EXPECT_EQ(cv::norm(image, again, cv::NORM_INF), 0.0);
+  const auto path = ttool::test::scratch_dir("preview") / "self_feeding.png";
+  write_preview_png(mesh, options, path);
+  EXPECT_GT(std::filesystem::file_size(path), 1000u);
+  EXPECT_NE(error_of([&] { render_preview(ttool::TriangleMesh{}, options); }).find("no faces"), std::string::npos);
 }
 
 }  // namespace

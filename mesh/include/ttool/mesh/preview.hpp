@@ -9,8 +9,9 @@
 
 namespace ttool::mesh {
 
-// A picture of a model for a person to look at: four orthographic views in a 2×2 grid (side along
-// +y, side along +x, a three-quarter view and the view onto the tip from +z), each fitted to its
+// A picture of a model for a person to look at: four orthographic views (side along -y, side
+// along +x, a three-quarter view and the view onto the tip from +z) in a 2×2 grid, or, for a slim
+// model along z, the two side views across the full width above the other two; each fitted to its
 // cell, flat Lambert shading from a z-buffer rasteriser, a scale bar per view, and text lines on
 // top (the tool id, its dimensions). Deterministic: the same mesh and text give the same pixels.
 struct PreviewOptions {
