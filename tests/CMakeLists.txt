@@ -22,3 +22,11 @@ foreach(module core mesh scale render scan track tools)
   endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
 endforeach()
+
+# Benchmarks are programs, not tests: each tests/bench/<name>/ with a CMakeLists.txt adds its own.
+file(GLOB bench_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/bench/*)
+foreach(dir ${bench_dirs})
+  if(EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

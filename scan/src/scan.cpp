@@ -1,0 +1,209 @@
+#include "ttool/scan/scan.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+#include "ttool/core/atomic_file.hpp"
+#include "ttool/core/camera_io.hpp"
+#include "ttool/core/error.hpp"
+#include "ttool/scale/board_yaml.hpp"
+#include "ttool/scan/colmap_process.hpp"
+#include "ttool/scan/model_scale.hpp"
+
+namespace ttool::scan {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A scan never writes into a tool library: its outputs are work files for the mesh stage.
+void refuse_library_workdir(const fs::path& workdir) {
+  std::error_code ec;
+  fs::path p = fs::weakly_canonical(fs::absolute(workdir), ec);
+  if (ec) p = fs::absolute(workdir);
+  for (; !p.empty(); p = p.parent_path()) {
+    if (fs::exists(p / "library.json")) {
+      throw Error(fmt::format("--out {} lies inside the tool library {}; scan into a work folder outside any library "
+                              "(the mesh stage adds the finished model to the library).",
+                              workdir.string(), p.string()));
+    }
+    if (p == p.parent_path()) break;
+  }
+}
+
+Camera calibration_for(const fs::path& file, int width, int height, std::vector<std::string>& warnings) {
+  const Camera cam = read_opencv_camera_yaml(file);
+  if (cam.width() == width && cam.height() == height) return cam;
+  const double a = static_cast<double>(cam.width()) / cam.height();
+  const double b = static_cast<double>(width) / height;
+  if (std::abs(a - b) > 1e-3) {
+    throw Error(fmt::format("the calibration {} is for {}x{} images but the photos are {}x{}, another aspect ratio; "
+                            "calibrate the camera at the photos' size or leave out --camera to self-calibrate.",
+                            file.string(), cam.width(), cam.height(), width, height));
+  }
+  warnings.push_back(fmt::format("the calibration {} is for {}x{}; it is rescaled to the photos' {}x{}",
+                                 file.string(), cam.width(), cam.height(), width, height));
+  return cam.resized(width, height);
+}
+
+std::string join(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + names[i];
+  return s;
+}
+
+std::string models_text(const std::vector<std::vector<std::string>>& models) {
+  std::string s;
+  for (std::size_t i = 0; i < models.size(); ++i) s += fmt::format("{}model {}: {}", i ? "; " : "", i + 1, join(models[i]));
+  return s;
+}
+
+}  // namespace
+
+void write_sparse_folder(const SparseModel& model, const fs::path& workdir) {
+  const fs::path target = workdir / "sparse";
+  const fs::path fresh = workdir / ".sparse.new";
+  const fs::path old = workdir / ".sparse.old";
+  fs::remove_all(fresh);
+  fs::remove_all(old);
+  write_sparse_model_text(model, fresh);
+  if (fs::exists(target)) fs::rename(target, old);
+  fs::rename(fresh, target);
+  fs::remove_all(old);
+}
+
+ScanResult run_scan(const ScanOptions& o) {
+  if (o.workdir.empty()) throw Error("--out is empty; name a work folder for the scan, e.g. --out scans/drill.");
+  refuse_library_workdir(o.workdir);
+  find_colmap(o.sfm.colmap);  // before any work, so a missing COLMAP costs nothing
+  ScanResult result;
+  auto warn = [&](const std::string& w) {
+    spdlog::warn("{}", w);
+    result.warnings.push_back(w);
+  };
+
+  // Inputs first, so a typo fails before minutes of COLMAP.
+  std::optional<scale::Board> board;
+  if (o.board) board = scale::read_board_yaml(*o.board);
+  // The board check comes before the count check: a wrong board.yaml is the likelier fault.
+  ImageCheckOptions first_checks = o.image_checks;
+  first_checks.min_images = 1;
+  const ImageSet photos = check_images(o.images, first_checks);
+  for (const auto& r : photos.rejected) warn(fmt::format("{} skipped: {}", r.image, r.reason));
+  for (const auto& w : photos.warnings) warn(w);
+  std::vector<std::string> names;
+  for (const auto& p : photos.usable) names.push_back(p.name);
+
+  SfmOptions sfm = o.sfm;
+  sfm.camera.refine = o.refine_camera;
+  sfm.camera.fisheye = o.fisheye;
+  if (o.camera) {
+    std::vector<std::string> cam_warnings;
+    sfm.camera.calibration = calibration_for(*o.camera, photos.usable.front().width, photos.usable.front().height, cam_warnings);
+    sfm.camera.calibration_source = o.camera->string();
+    for (const auto& w : cam_warnings) warn(w);
+  }
+
+  std::optional<BoardCheck> board_check;
+  if (board) {
+    spdlog::info("looking for the board of {} in {} photos", o.board->string(), names.size());
+    board_check = check_board_in_photos(o.images, names, *board, o.board->string(), o.board_check);
+    const int without = static_cast<int>(names.size()) - board_check->photos_with_markers;
+    if (without > 0) warn(fmt::format("{} of the {} photos show no marker of the board", without, names.size()));
+  }
+  require_min_images(photos, o.image_checks);
+  if (!board) {
+    warn("NO SCALE: no --board was given, so the model is in COLMAP's arbitrary units, not millimetres; print a board "
+         "with `ttool board`, photograph the tool on it and scan again with --board board.yaml");
+  }
+
+  fs::create_directories(o.workdir);
+  const SfmResult sfm_result = run_sfm(o.images, names, o.workdir / "colmap", sfm);
+  const std::size_t registered = sfm_result.model.images.size();
+  const bool several = sfm_result.models.size() > 1;
+  if (static_cast<int>(registered) < o.min_registered ||
+      static_cast<double>(registered) < o.min_registered_fraction * static_cast<double>(names.size())) {
+    throw Error(fmt::format("only {} of the {} photos were registered by COLMAP (not registered: {}){}; take more "
+                            "photos with overlap between neighbours (every part in 3 or more photos), without "
+                            "motion blur, and with texture in view.",
+                            registered, names.size(), join(sfm_result.outside_chosen_model),
+                            several ? fmt::format("; the photos fell into {} separate models ({})", sfm_result.models.size(),
+                                                  models_text(sfm_result.models))
+                                    : ""));
+  }
+  if (several) {
+    warn(fmt::format("COLMAP built {} separate models and the largest is used ({}); photos bridging the gaps would "
+                     "join them",
+                     sfm_result.models.size(), models_text(sfm_result.models)));
+  }
+  if (!sfm_result.outside_chosen_model.empty()) {
+    warn(fmt::format("{} of the {} photos were not registered: {}", sfm_result.outside_chosen_model.size(),
+                     names.size(), join(sfm_result.outside_chosen_model)));
+  }
+
+  nlohmann::json scale_json = nullptr;
+  nlohmann::json board_json = nullptr;
+  if (board) {
+    const ModelScale ms = scale_model(sfm_result.model, board_check->detections, *board, o.scale);
+    result.model = ms.metric;
+    result.scale = ms.estimate;
+    const auto& e = ms.estimate;
+    scale_json = {{"mm_per_unit", e.mm_per_unit},
+                  {"ci_low", e.ci_low},
+                  {"ci_high", e.ci_high},
+                  {"confidence", e.confidence},
+                  {"relative_half_width", e.relative_half_width()},
+                  {"rms_mm", e.rms_mm},
+                  {"pixel_sigma_px", e.pixel_sigma},
+                  {"corners_observed", e.corners_observed},
+                  {"corners_triangulated", e.corners_triangulated},
+                  {"corners_used", e.corners_used},
+                  {"outlier_ids", e.outlier_ids},
+                  {"tool_length_mm", o.tool_length_mm},
+                  {"tool_length_error_mm", e.length_error_mm(o.tool_length_mm)}};
+    board_json = {{"file", o.board->string()},
+                  {"layout", std::string(scale::to_string(board->spec.layout))},
+                  {"dictionary", board->spec.dictionary},
+                  {"photos_with_markers", board_check->photos_with_markers},
+                  {"registered_photos_with_corners", ms.photos_with_corners},
+                  {"layout_misfit", board_check->layout_residual}};
+  } else {
+    result.model = sfm_result.model;
+  }
+
+  nlohmann::json rejected = nlohmann::json::array();
+  for (const auto& r : photos.rejected) rejected.push_back({{"image", r.image}, {"reason", r.reason}});
+  nlohmann::json models = nlohmann::json::array();
+  for (const auto& m : sfm_result.models) models.push_back(m);
+  nlohmann::json cameras = nlohmann::json::array();
+  for (const auto& [id, cam] : result.model.cameras) cameras.push_back(format_colmap_camera_line(id, cam));
+  std::string camera_source = "self-calibrated";
+  if (o.camera) camera_source = fmt::format("{} ({})", o.camera->string(), o.refine_camera ? "refined" : "held fixed");
+  result.report = {
+      {"format", "ttool-scan"},
+      {"version", 1},
+      {"images_dir", o.images.string()},
+      {"images", {{"found", photos.found}, {"usable", names.size()}, {"registered", registered}}},
+      {"rejected", rejected},
+      {"unregistered", sfm_result.outside_chosen_model},
+      {"models", models},
+      {"warnings", result.warnings},
+      {"camera", {{"source", camera_source}, {"colmap_model", sfm_result.camera_model}, {"cameras_txt", cameras}}},
+      {"colmap", {{"version", sfm_result.colmap_version}, {"matcher", sfm_result.matcher},
+                  {"max_features", o.sfm.max_features}, {"logs", "colmap/logs"}}},
+      {"metric", board.has_value()},
+      {"units", board ? "mm" : "arbitrary (no scale)"},
+      {"frame", board ? "board: origin at the board's top-left corner, x along columns, y down the rows, board plane z = 0"
+                      : "COLMAP's arbitrary frame"},
+      {"board", board_json},
+      {"scale", scale_json},
+      {"sparse", "sparse"},
+  };
+  write_sparse_folder(result.model, o.workdir);
+  write_file_atomic(o.workdir / "scan.json", result.report.dump(2) + "\n");
+  return result;
+}
+
+}  // namespace ttool::scan

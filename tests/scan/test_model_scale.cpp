@@ -1,0 +1,117 @@
+// The scale step on a model with a known similarity: synthetic board photos whose poses are put
+// into an arbitrary SfM frame, then recovered in the board frame in mm.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "ttool/core/error.hpp"
+#include "ttool/scan/model_scale.hpp"
+
+namespace {
+
+using ttool::scale::Board;
+
+Board test_board() {
+  ttool::scale::BoardSpec s;
+  s.layout = ttool::scale::BoardLayout::Charuco;
+  s.rows = 7;
+  s.cols = 9;
+  s.square_mm = 30;
+  s.marker_mm = 22;
+  return ttool::scale::make_board(s);
+}
+
+Eigen::Isometry3d looking_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
+  const Eigen::Vector3d z = (target - eye).normalized();
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(z).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Matrix3d world_from_cam;
+  world_from_cam << x, y, z;
+  Eigen::Isometry3d cam_from_world = Eigen::Isometry3d::Identity();
+  cam_from_world.linear() = world_from_cam.transpose();
+  cam_from_world.translation() = -world_from_cam.transpose() * eye;
+  return cam_from_world;
+}
+
+struct Scene {
+  ttool::SparseModel metric;  // board frame, mm
+  std::map<std::string, ttool::scale::BoardDetection> detections;
+};
+
+Scene board_scene(const Board& board, int photos, double noise_px, std::uint32_t seed) {
+  Scene scene;
+  const auto camera = ttool::Camera::radial_tangential(1280, 720, 900, 900, 639.5, 359.5, {-0.1, 0.02, 0, 0});
+  scene.metric.cameras.emplace(1, camera);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, noise_px);
+  const Eigen::Vector3d centre(board.size_mm.x() / 2, board.size_mm.y() / 2, 0);
+  for (int i = 0; i < photos; ++i) {
+    const double az = 2 * M_PI * i / photos, tilt = 0.5 + 0.2 * (i % 3);
+    const Eigen::Vector3d eye = centre + 450.0 * Eigen::Vector3d(std::sin(tilt) * std::cos(az), std::sin(tilt) * std::sin(az), -std::cos(tilt));
+    ttool::ColmapImage image;
+    image.image_id = i + 1;
+    image.camera_id = 1;
+    image.name = "photo" + std::to_string(i) + ".jpg";
+    image.camera_from_world = looking_at(eye, centre);
+    ttool::scale::BoardDetection d;
+    for (const auto& c : board.chessboard_corners) {
+      const auto px = camera.project(image.camera_from_world * c.position_mm);
+      if (!px || !camera.contains(*px)) continue;
+      d.corners.push_back({c.id, *px + Eigen::Vector2d(noise(rng), noise(rng))});
+    }
+    d.chessboard_corners = static_cast<int>(d.corners.size());
+    scene.detections.emplace(image.name, d);
+    scene.metric.images.emplace(image.image_id, image);
+  }
+  return scene;
+}
+
+TEST(ModelScale, RecoversScaleAndBoardFrameFromAnArbitrarySfmFrame) {
+  const Board board = test_board();
+  const Scene scene = board_scene(board, 10, 0.2, 5);
+  // COLMAP's frame: 1 unit = 173.2 mm, rotated and shifted.
+  const double mm_per_unit = 173.2;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1, 0.4).normalized()).toRotationMatrix();
+  const ttool::SparseModel sfm = ttool::transformed(scene.metric, 1.0 / mm_per_unit, R, Eigen::Vector3d(0.4, -2, 3));
+  const ttool::scan::ModelScale s = ttool::scan::scale_model(sfm, scene.detections, board);
+  const double rel = s.estimate.mm_per_unit / mm_per_unit - 1.0;
+  double worst_centre = 0.0;
+  for (const auto& [id, image] : scene.metric.images)
+    worst_centre = std::max(worst_centre, (s.metric.images.at(id).centre() - image.centre()).norm());
+  std::printf("[ measured ] synthetic: scale error %.4f %%, interval +-%.4f %%, residual %.3f mm, worst camera centre "
+              "%.3f mm, %d corners used\n",
+              100 * rel, 100 * s.estimate.relative_half_width(), s.estimate.rms_mm, worst_centre, s.estimate.corners_used);
+  EXPECT_EQ(s.photos_with_corners, 10);
+  EXPECT_LT(std::abs(rel), 2e-4);
+  EXPECT_GT(mm_per_unit, s.estimate.ci_low);
+  EXPECT_LT(mm_per_unit, s.estimate.ci_high);
+  EXPECT_LT(s.estimate.rms_mm, 0.1);
+  EXPECT_LT(worst_centre, 0.5);
+}
+
+TEST(ModelScale, BoardInOnePhotoOnlyIsRefused) {
+  const Board board = test_board();
+  Scene scene = board_scene(board, 4, 0.2, 6);
+  for (auto& [name, d] : scene.detections)
+    if (name != "photo0.jpg") d.corners.clear();
+  try {
+    ttool::scan::scale_model(scene.metric, scene.detections, board);
+    FAIL() << "a scale came from one photo";
+  } catch (const ttool::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("only 1 of the 4 registered photos"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ModelScale, TooFewCornersIsRefused) {
+  const Board board = test_board();
+  Scene scene = board_scene(board, 4, 0.2, 7);
+  for (auto& [name, d] : scene.detections) d.corners.resize(std::min<std::size_t>(d.corners.size(), 5));
+  try {
+    ttool::scan::scale_model(scene.metric, scene.detections, board);
+    FAIL() << "a scale came from 5 corners";
+  } catch (const ttool::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("board corners were triangulated reliably"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
