@@ -1,6 +1,7 @@
-ttool_add_module(render DEPS ttool::core PRIVATE_DEPS embree TBB::tbb OpenImageIO::OpenImageIO yaml-cpp)
+ttool_add_module(render DEPS ttool::core PRIVATE_DEPS embree TBB::tbb OpenImageIO::OpenImageIO yaml-cpp nlohmann_json::nlohmann_json
+  opencv_imgproc opencv_imgcodecs)
 
-# Measurements and sample pictures for docs/renderer.md; not part of the test suite.
-add_executable(ttool_render_bench bench/render_bench.cpp)
-target_include_directories(ttool_render_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ttool_render_bench PRIVATE ttool::render embree TBB::tbb)
+# The Cycles script the Blender backend runs (render/blender/ttool_cycles.py), found from the
+# build tree by default; TTOOL_CYCLES_SCRIPT overrides it at run time.
+target_compile_definitions(ttool_render PRIVATE
+  TTOOL_CYCLES_SCRIPT_DEFAULT="${CMAKE_CURRENT_SOURCE_DIR}/blender/ttool_cycles.py")
