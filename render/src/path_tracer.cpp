@@ -92,6 +92,9 @@ Hit PathTracer::intersect(RTCScene scene, const Ray& ray) {
 }
 
 void PathTracer::intersect_packet(const Ray* rays, Hit* hits, int count, int packet_size) const {
+  if (observer_) {
+    for (int i = 0; i < count; ++i) observer_->traced(rays[i], RayKind::camera);
+  }
   RTCScene scene = scene_.scene.get();
   switch (packet_size) {
     case 4:
@@ -104,13 +107,15 @@ void PathTracer::intersect_packet(const Ray* rays, Hit* hits, int count, int pac
       intersect_n<16, RTCRayHit16>(scene, rays, hits, count, rtcIntersect16);
       return;
     default:
-      for (int i = 0; i < count; ++i) hits[i] = intersect(rays[i]);
+      for (int i = 0; i < count; ++i) hits[i] = intersect(scene, rays[i]);
   }
 }
 
 bool PathTracer::occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_far) const {
+  const Ray shadow{origin, direction, 0.0f, t_far};
+  if (observer_) observer_->traced(shadow, RayKind::shadow);
   RTCRay ray;
-  fill_ray(ray, Ray{origin, direction, 0.0f, t_far});
+  fill_ray(ray, shadow);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   rtcOccluded1(scene_.scene.get(), &context, &ray);
@@ -125,12 +130,16 @@ Rgb PathTracer::radiance(const Ray& camera_ray, const Hit& first_hit, SampleStre
   Ray ray = camera_ray;
   Hit hit = first_hit;
   float previous_pdf = 0.0f;  // BSDF density of the last bounce; 0 for the camera ray
-  auto add = [&](const Rgb& contribution, int bounce) {
+  // `scatterings` counts the surface interactions on the light's way to the camera: 1 is direct
+  // lighting (a light sampled from, or a BSDF-sampled ray reaching a light from, the first hit),
+  // which is never clamped; more is indirect, as Cycles splits "Clamp Direct" and "Clamp Indirect".
+  const bool rgb_sum = options_.clamp_measure == RenderOptions::ClampMeasure::rgb_sum;
+  auto add = [&](const Rgb& contribution, int scatterings) {
     if (!contribution.allFinite()) return;
-    if (bounce > 0 && options_.max_indirect_luminance > 0.0f) {
-      const float lum = luminance(contribution);
-      if (lum > options_.max_indirect_luminance) {
-        radiance += contribution * (options_.max_indirect_luminance / lum);
+    if (scatterings > 1 && options_.max_indirect_luminance > 0.0f) {
+      const float measure = rgb_sum ? contribution.abs().sum() : luminance(contribution);
+      if (measure > options_.max_indirect_luminance) {
+        radiance += contribution * (options_.max_indirect_luminance / measure);
         return;
       }
     }
@@ -177,7 +186,7 @@ Rgb PathTracer::radiance(const Ray& camera_ray, const Hit& first_hit, SampleStre
           const Rgb f = bsdf.eval(it.properties, wo, wi);
           if (f.maxCoeff() > 0.0f && !occluded(it.spawn_point(light->direction), light->direction, 1e30f)) {
             const float w = power_heuristic(light->pdf, bsdf.pdf(it.properties, wo, wi));
-            add(throughput * f * light->radiance * (w / light->pdf), bounce);
+            add(throughput * f * light->radiance * (w / light->pdf), bounce + 1);
           }
         }
       }
@@ -207,7 +216,7 @@ Rgb PathTracer::radiance(const Ray& camera_ray, const Hit& first_hit, SampleStre
       if (occluded(origin, to_light, distance * (1.0f - 1e-4f) - it.offset)) continue;
       const float light_pdf = distance * distance / (cos_light * light.area);
       const float w = power_heuristic(light_pdf, bsdf.pdf(it.properties, wo, wi));
-      add(throughput * f * light.radiance * (w / light_pdf), bounce);
+      add(throughput * f * light.radiance * (w / light_pdf), bounce + 1);
     }
 
     // Continue the path by sampling the BSDF.

@@ -14,6 +14,21 @@ struct Ray {
   float t_far = 1e30f;
 };
 
+enum class RayKind : unsigned char {
+  camera,     // from the camera: pixel centres and antialiasing samples
+  extension,  // a path's next segment after a BSDF sample
+  shadow,     // an occlusion test towards a light sample
+};
+
+// Sees every ray a PathTracer traces, for measurements (the render benchmark compares our ray
+// rate with Embree's raw rate on exactly these rays). Called from the tracing thread; a
+// recording observer is meant for single-threaded renders.
+class RayObserver {
+ public:
+  virtual ~RayObserver() = default;
+  virtual void traced(const Ray& ray, RayKind kind) = 0;
+};
+
 struct Hit {
   int object = -1;  // Embree geometry id = index into PreparedScene::Impl::objects; -1: miss
   int primitive = 0;
@@ -26,9 +41,13 @@ struct Hit {
 // light, combined with BSDF sampling by multiple importance sampling (power heuristic).
 class PathTracer {
  public:
-  PathTracer(const PreparedScene::Impl& scene, const RenderOptions& options) : scene_(scene), options_(options) {}
+  PathTracer(const PreparedScene::Impl& scene, const RenderOptions& options, RayObserver* observer = nullptr)
+      : scene_(scene), options_(options), observer_(observer) {}
 
-  Hit intersect(const Ray& ray) const { return intersect(scene_.scene.get(), ray); }
+  Hit intersect(const Ray& ray, RayKind kind = RayKind::extension) const {
+    if (observer_) observer_->traced(ray, kind);
+    return intersect(scene_.scene.get(), ray);
+  }
   static Hit intersect(RTCScene scene, const Ray& ray);
   // Traces `count` (≤ packet size) coherent rays with one Embree packet call.
   void intersect_packet(const Ray* rays, Hit* hits, int count, int packet_size) const;
@@ -41,6 +60,7 @@ class PathTracer {
 
   const PreparedScene::Impl& scene_;
   const RenderOptions& options_;
+  RayObserver* observer_;
 };
 
 }  // namespace ttool::render

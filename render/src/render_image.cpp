@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "path_tracer.hpp"
+#include "render_image_internal.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/render/render.hpp"
 
@@ -35,7 +36,7 @@ void render_pixel_geometry(const PathTracer& tracer, const PreparedScene::Impl& 
                            const CameraFrame& frame, int x, int y, RenderOutput& out) {
   const std::size_t i = static_cast<std::size_t>(y) * out.width + x;
   const Eigen::Vector3f ray_camera = rays.centre_ray(x, y);
-  const Hit hit = tracer.intersect(Ray{frame.centre, frame.rotation * ray_camera, 0.0f, 1e30f});
+  const Hit hit = tracer.intersect(Ray{frame.centre, frame.rotation * ray_camera, 0.0f, 1e30f}, RayKind::camera);
   if (hit.object < 0) return;
   out.instance_mask[i] = scene.objects[hit.object].instance_id;
   out.depth_ray[i] = hit.t;
@@ -66,7 +67,7 @@ void render_pixel_colour(const PathTracer& tracer, const RayTable& rays, const C
     }
     if (count == 0) continue;
     if (batch == 1) {
-      batch_hits[0] = tracer.intersect(batch_rays[0]);
+      batch_hits[0] = tracer.intersect(batch_rays[0], RayKind::camera);
     } else {
       tracer.intersect_packet(batch_rays, batch_hits, count, batch);
     }
@@ -81,7 +82,7 @@ void render_pixel_colour(const PathTracer& tracer, const RayTable& rays, const C
     const Ray ray{frame.centre, frame.rotation * rays.centre_ray(x, y), 0.0f, 1e30f};
     SampleStream rng(seed, pixel, 0);
     rng.next2();
-    sum = tracer.radiance(ray, tracer.intersect(ray), rng);
+    sum = tracer.radiance(ray, tracer.intersect(ray, RayKind::camera), rng);
     used = 1;
   }
   const Rgb mean = sum / static_cast<float>(used);
@@ -118,6 +119,12 @@ std::vector<std::uint8_t> RenderOutput::visible_mask(std::uint16_t instance_id) 
 
 RenderOutput render_image(const PreparedScene& scene, const RayTable& rays, const Eigen::Isometry3d& world_from_camera,
                           std::uint64_t seed, const RenderOptions& options) {
+  return render_image_observed(scene, rays, world_from_camera, seed, options, nullptr);
+}
+
+RenderOutput render_image_observed(const PreparedScene& scene, const RayTable& rays,
+                                   const Eigen::Isometry3d& world_from_camera, std::uint64_t seed,
+                                   const RenderOptions& options, RayObserver* observer) {
   check_options(options);
   if (!world_from_camera.matrix().allFinite()) {
     throw Error("the camera pose (world_from_camera) is not finite; pass a rigid transform.");
@@ -133,7 +140,7 @@ RenderOutput render_image(const PreparedScene& scene, const RayTable& rays, cons
   out.depth_ray.assign(n, 0.0f);
   out.valid.assign(n, 0);
   const CameraFrame frame{world_from_camera.rotation().cast<float>(), world_from_camera.translation().cast<float>()};
-  const PathTracer tracer(impl, options);
+  const PathTracer tracer(impl, options, observer);
   const int ts = options.tile_size;
   const int tiles_x = (out.width + ts - 1) / ts;
   const int tiles_y = (out.height + ts - 1) / ts;

@@ -55,7 +55,6 @@ class EnvironmentLight {
   };
   const Texel& texel(int x, int y) const { return texels_.get()[static_cast<std::size_t>(y) * image_->width + x]; }
   Eigen::Vector2i pixel_of(const Eigen::Vector2f& uv) const;
-  float solid_angle_pdf(const Eigen::Vector2f& uv, const Texel& t) const;
   int sample_column(int row, float u) const;
 
   std::shared_ptr<const Image> image_;

@@ -18,9 +18,15 @@ struct RenderOptions {
   int max_bounces = 12;
   // Paths may end at random from this bounce on, weighted to stay unbiased.
   int russian_roulette_from = 4;
-  // > 0: clamps the luminance of each contribution arriving after the first bounce (removes
-  // fireflies, adds a little bias); 10 is Blender Cycles' default "clamp indirect". 0: off.
+  // > 0: clamps each contribution that reached the camera over more than one surface
+  // interaction (removes fireflies, adds a little bias); direct light at the first hit, found by
+  // light or by BSDF sampling, is never clamped, as in Cycles. 10 is Cycles' default "Clamp
+  // Indirect". 0: off.
   float max_indirect_luminance = 10.0f;
+  // What max_indirect_luminance is compared with: the contribution's luminance, or the sum of
+  // its R, G and B, which is what Blender Cycles' "Clamp Indirect" limits (use this to match it).
+  enum class ClampMeasure { luminance, rgb_sum };
+  ClampMeasure clamp_measure = ClampMeasure::luminance;
   // Primary rays are traced in Embree packets of this size (1, 4, 8 or 16; the samples of one
   // pixel share a packet); bounces use single rays. docs/renderer.md has the measurements.
   int primary_packet_size = 16;
