@@ -28,5 +28,6 @@ void register_track(CLI::App& app);
 void register_library_index_commands(CLI::App& library);     // list, show, validate, export-ttool
 void register_library_import_commands(CLI::App& library);    // add-mesh
 void register_library_parametric_commands(CLI::App& library);  // add-parametric, add-toolset, preview
+void register_library_tracker_commands(CLI::App& library);     // prepare-tracker
 
 }  // namespace ttool::cli

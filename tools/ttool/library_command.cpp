@@ -8,6 +8,7 @@ void register_library(CLI::App& app) {
   register_library_index_commands(*library);
   register_library_import_commands(*library);
   register_library_parametric_commands(*library);
+  register_library_tracker_commands(*library);
 }
 
 }  // namespace ttool::cli

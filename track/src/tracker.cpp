@@ -1,0 +1,318 @@
+// The per-frame refiner and TTool's status machine. docs/tracker.md explains the choices.
+#include "ttool/track/tracker.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <string>
+
+#include "color_histograms.hpp"
+#include "correspondence_line.hpp"
+#include "ttool/core/error.hpp"
+
+namespace ttool::track {
+
+namespace {
+
+// The model must stay this far in front of the camera for a point to be used.
+constexpr double kMinDepthMm = 1.0;
+// A single Newton step never turns or moves the model more than this: the quadratic model of
+// the line distributions holds only near the current pose.
+constexpr double kMaxStepRadians = 0.2;
+constexpr double kMaxStepMm = 20.0;
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+struct Line {
+  Eigen::Vector3d position_model;
+  LineGeometry geometry;
+  ContourDistribution distribution;
+  std::vector<float> log_odds;
+};
+
+void check_config(const TrackerConfig& c) {
+  auto fail = [](const std::string& what) { throw Error("Tracker configuration: " + what + "."); };
+  if (!(c.reset_below >= 0.0 && c.reset_below <= c.freeze_below && c.freeze_below <= 1.0))
+    fail("reset_below and freeze_below must satisfy 0 <= reset_below <= freeze_below <= 1");
+  if (!(c.contour_prior > 0.0 && c.contour_prior < 1.0)) fail("contour_prior must lie in (0, 1)");
+  if (c.segment_scales.empty()) fail("segment_scales needs at least one entry, e.g. 6 4 2 1 1");
+  for (int s : c.segment_scales)
+    if (s < 1 || s > 32) fail("every segment scale must be 1 to 32 pixels");
+  if (c.acquisition_rounds < 1 || c.acquisition_rounds > 20) fail("acquisition_rounds must be 1 to 20");
+  if (c.newton_steps_per_pass < 1 || c.newton_steps_per_pass > 10) fail("newton_steps_per_pass must be 1 to 10");
+  if (c.function_length < 2 || c.function_length % 2 != 0 || c.function_length > 64) fail("function_length must be even, 2 to 64");
+  if (c.distribution_length < 2 || c.distribution_length > 64) fail("distribution_length must be 2 to 64");
+  if (!(c.function_amplitude > 0.0 && c.function_amplitude < 0.5)) fail("function_amplitude must lie in (0, 0.5)");
+  if (!(c.function_slope > 0.0) || !(c.min_variance_segments2 > 0.0)) fail("function_slope and min_variance_segments2 must be positive");
+  if (!(c.tikhonov_rotation >= 0.0) || !(c.tikhonov_translation >= 0.0)) fail("the Tikhonov weights must be >= 0");
+  const int b = c.histogram_bins;
+  if (b < 2 || b > 64 || (b & (b - 1)) != 0) fail("histogram_bins must be a power of two from 2 to 64");
+  if (!(c.learning_rate_foreground >= 0.0 && c.learning_rate_foreground <= 1.0) ||
+      !(c.learning_rate_background >= 0.0 && c.learning_rate_background <= 1.0))
+    fail("the learning rates must lie in [0, 1]");
+  if (!(c.histogram_line_length_px >= 1.0 && c.histogram_line_length_px <= 1000.0)) fail("histogram_line_length_px must be 1 to 1000");
+}
+
+bool finite_pose(const Pose& pose) { return pose.matrix().allFinite(); }
+
+}  // namespace
+
+std::string_view to_string(TrackStatus status) {
+  switch (status) {
+    case TrackStatus::track: return "TRACK";
+    case TrackStatus::freeze: return "FREEZE";
+    case TrackStatus::reset: return "RESET";
+  }
+  return "FREEZE";
+}
+
+struct Tracker::State {
+  State(ViewpointModel m, Camera c, const Pose& initial, TrackerConfig cfg)
+      : model(std::move(m)), camera(std::move(c)), config(std::move(cfg)), pose(initial), initial_pose(initial),
+        histograms(config.histogram_bins), lines_model(config) {}
+
+  ViewpointModel model;
+  Camera camera;
+  TrackerConfig config;
+  Pose pose;
+  Pose initial_pose;
+  ColorHistograms histograms;
+  LineModel lines_model;
+  bool paused = false;
+  bool acquiring = true;  // not locked on since the last pose given from outside
+  // True once the colour statistics have learnt from a TRACK frame: they are then never relearnt
+  // from scratch at an unconfirmed pose (that would teach them an occluder).
+  bool colours_confirmed = false;
+
+  const View& view_for(const Pose& T) const {
+    const Eigen::Vector3d camera_in_model = -(T.linear().transpose() * T.translation());
+    Eigen::Vector3d direction = camera_in_model - model.centre_mm;
+    if (direction.norm() < 1e-9) direction = Eigen::Vector3d::UnitZ();
+    return model.closest_view(direction.normalized());
+  }
+
+  // Projects the nearest view's contour points and samples a line through each usable one.
+  std::vector<Line> make_lines(const cv::Mat& bgr, const Pose& T, int scale) const {
+    std::vector<Line> lines;
+    const View& view = view_for(T);
+    lines.reserve(view.points.size());
+    const Eigen::Matrix3d R = T.linear();
+    for (const ContourPoint& point : view.points) {
+      Line line;
+      line.position_model = point.position.cast<double>();
+      const Eigen::Vector3d p_cam = T * line.position_model;
+      if (p_cam.z() < kMinDepthMm) continue;
+      const auto projection = camera.project_with_jacobian(p_cam);
+      if (!projection || !camera.contains(projection->pixel)) continue;
+      // The distorted projection's Jacobian maps the model normal to its image direction exactly.
+      const Eigen::Vector2d image_normal = projection->jacobian * (R * point.normal.cast<double>());
+      const double px_per_mm = image_normal.norm();
+      if (!(px_per_mm > 1e-9)) continue;
+      line.geometry.centre = projection->pixel;
+      line.geometry.normal = image_normal / px_per_mm;
+      line.geometry.scale = scale;
+      line.geometry.inside_px = point.foreground_distance * px_per_mm;
+      line.geometry.outside_px = point.background_distance * px_per_mm;
+      if (!lines_model.sample(bgr, histograms, line.geometry, line.log_odds)) continue;
+      line.distribution = lines_model.distribution(line.log_odds, scale);
+      lines.push_back(std::move(line));
+    }
+    return lines;
+  }
+
+  // One regularised Gauss–Newton step on the lines' contour distributions, in the model frame:
+  // T ← T · exp([ω, v]).
+  void newton_step(const std::vector<Line>& lines, Pose& T) const {
+    Matrix6d H = Matrix6d::Zero();
+    Vector6d g = Vector6d::Zero();
+    const Eigen::Matrix3d R = T.linear();
+    int used = 0;
+    for (const Line& line : lines) {
+      const Eigen::Vector3d p_cam = T * line.position_model;
+      if (p_cam.z() < kMinDepthMm) continue;
+      const auto projection = camera.project_with_jacobian(p_cam);
+      if (!projection) continue;
+      const double along = line.geometry.normal.dot(projection->pixel - line.geometry.centre);
+      const double residual = along - line.distribution.mean_px;
+      const double weight = 1.0 / line.distribution.variance_px2;
+      const Eigen::Vector3d b = R.transpose() * (projection->jacobian.transpose() * line.geometry.normal);
+      Vector6d j;
+      j << line.position_model.cross(b), b;
+      H.noalias() += weight * j * j.transpose();
+      g.noalias() += weight * residual * j;
+      ++used;
+    }
+    if (used == 0) return;
+    H.diagonal().head<3>().array() += config.tikhonov_rotation;
+    H.diagonal().tail<3>().array() += config.tikhonov_translation;
+    const Vector6d theta = -H.ldlt().solve(g);
+    if (!theta.allFinite()) return;
+    Eigen::Vector3d omega = theta.head<3>(), v = theta.tail<3>();
+    if (omega.norm() > kMaxStepRadians) omega *= kMaxStepRadians / omega.norm();
+    if (v.norm() > kMaxStepMm) v *= kMaxStepMm / v.norm();
+    Pose next = T;
+    next.translation() += R * v;
+    if (omega.norm() > 0.0) next.linear() = R * Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
+    if (finite_pose(next)) T = next;
+  }
+
+  double mean_contour_probability(const std::vector<Line>& lines) const {
+    if (lines.empty()) return 0.0;
+    double sum = 0.0;
+    for (const Line& line : lines) sum += lines_model.contour_probability(line.log_odds);
+    const double mean = sum / static_cast<double>(lines.size());
+    return std::isfinite(mean) ? mean : 0.0;
+  }
+
+  // Pixels along each line at the final pose: inside the contour for the tool, outside for the background.
+  void learn_colours(const cv::Mat& bgr, const Pose& T, bool from_scratch) {
+    const std::vector<Line> lines = make_lines(bgr, T, 1);
+    std::vector<int> fg, bg;
+    for (const Line& line : lines) {
+      const double inside = std::min(line.geometry.inside_px, config.histogram_line_length_px);
+      const double outside = std::min(line.geometry.outside_px, config.histogram_line_length_px);
+      for (double t = 0.5; t <= inside; t += 1.0) {
+        const Eigen::Vector2d p = line.geometry.centre - t * line.geometry.normal;
+        const int x = static_cast<int>(std::lround(p.x())), y = static_cast<int>(std::lround(p.y()));
+        if (x >= 0 && y >= 0 && x < bgr.cols && y < bgr.rows) fg.push_back(histograms.bin(bgr.ptr<cv::Vec3b>(y)[x]));
+      }
+      for (double t = 0.5; t <= outside; t += 1.0) {
+        const Eigen::Vector2d p = line.geometry.centre + t * line.geometry.normal;
+        const int x = static_cast<int>(std::lround(p.x())), y = static_cast<int>(std::lround(p.y()));
+        if (x >= 0 && y >= 0 && x < bgr.cols && y < bgr.rows) bg.push_back(histograms.bin(bgr.ptr<cv::Vec3b>(y)[x]));
+      }
+    }
+    if (from_scratch) {
+      ColorHistograms fresh(config.histogram_bins);
+      fresh.learn(fg, bg, 1.0, 1.0);
+      if (fresh.initialised()) histograms = fresh;
+    } else {
+      histograms.learn(fg, bg, config.learning_rate_foreground, config.learning_rate_background);
+    }
+  }
+
+  void check_frame(const cv::Mat& bgr) const {
+    if (bgr.empty() || bgr.type() != CV_8UC3)
+      throw Error("Tracker frames must be 8-bit 3-channel BGR images; convert the frame before process().");
+    if (bgr.cols != camera.width() || bgr.rows != camera.height())
+      throw Error("A tracker frame is " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) + " but the camera is " +
+                  std::to_string(camera.width()) + "x" + std::to_string(camera.height()) +
+                  "; use the calibration of this video or resize it with Camera::resized().");
+  }
+};
+
+Tracker::Tracker(ViewpointModel model, Camera camera, const Pose& initial_pose, TrackerConfig config) {
+  check_config(config);
+  if (model.views.empty()) throw Error("The tracker model has no views; rebuild it with `ttool library prepare-tracker`.");
+  if (!finite_pose(initial_pose)) throw Error("The tracker's initial pose has non-finite entries; give a valid T_cm.");
+  state_ = std::make_unique<State>(std::move(model), std::move(camera), initial_pose, std::move(config));
+}
+
+Tracker::~Tracker() = default;
+Tracker::Tracker(Tracker&&) noexcept = default;
+Tracker& Tracker::operator=(Tracker&&) noexcept = default;
+
+FrameResult Tracker::process(const cv::Mat& bgr) {
+  State& s = *state_;
+  s.check_frame(bgr);
+  if (!s.histograms.initialised()) s.learn_colours(bgr, s.pose, true);
+
+  FrameResult result;
+  result.paused = s.paused;
+  if (s.paused) {
+    const std::vector<Line> lines = s.make_lines(bgr, s.pose, s.config.segment_scales.back());
+    result.lines = static_cast<int>(lines.size());
+    result.score = s.mean_contour_probability(lines);
+    result.status = TrackStatus::freeze;
+    result.pose = s.pose;
+    return result;
+  }
+
+  Pose refined = s.pose;
+  const int rounds = s.acquiring ? s.config.acquisition_rounds : 1;
+  for (int round = 0; round < rounds; ++round) {
+    for (int scale : s.config.segment_scales) {
+      const std::vector<Line> lines = s.make_lines(bgr, refined, scale);
+      for (int step = 0; step < s.config.newton_steps_per_pass; ++step) s.newton_step(lines, refined);
+    }
+    const std::vector<Line> final_lines = s.make_lines(bgr, refined, s.config.segment_scales.back());
+    result.lines = static_cast<int>(final_lines.size());
+    result.score = s.mean_contour_probability(final_lines);
+    if (result.lines == 0 || result.score >= s.config.freeze_below || round + 1 == rounds) break;
+    // Statistics learnt at the rough pose mix tool and background; the refined pose is better.
+    if (!s.colours_confirmed) s.learn_colours(bgr, refined, true);
+  }
+
+  if (result.lines == 0) {
+    result.status = TrackStatus::freeze;
+  } else if (result.score < s.config.reset_below) {
+    result.status = TrackStatus::reset;
+    s.pose = s.initial_pose;
+    s.acquiring = true;
+  } else if (result.score < s.config.freeze_below) {
+    result.status = TrackStatus::freeze;
+  } else {
+    result.status = TrackStatus::track;
+    s.pose = refined;
+    s.acquiring = false;
+    s.colours_confirmed = true;
+    s.learn_colours(bgr, s.pose, false);
+  }
+  result.pose = s.pose;
+  return result;
+}
+
+const Pose& Tracker::pose() const { return state_->pose; }
+const Pose& Tracker::initial_pose() const { return state_->initial_pose; }
+
+void Tracker::set_initial_pose(const Pose& pose) {
+  if (!finite_pose(pose)) throw Error("The tracker's initial pose has non-finite entries; give a valid T_cm.");
+  state_->initial_pose = pose;
+}
+
+void Tracker::set_pose(const Pose& pose) {
+  if (!finite_pose(pose)) throw Error("A tracker pose has non-finite entries; give a valid T_cm.");
+  state_->pose = pose;
+  state_->acquiring = true;
+}
+
+void Tracker::reset() {
+  state_->pose = state_->initial_pose;
+  state_->acquiring = true;
+  state_->colours_confirmed = false;
+  state_->histograms.clear();
+}
+
+void Tracker::pause() { state_->paused = true; }
+void Tracker::resume() { state_->paused = false; }
+bool Tracker::paused() const { return state_->paused; }
+
+void Tracker::nudge_translation(Axis camera_axis, double millimetres) {
+  PoseInput input(state_->pose, state_->model.centre_mm);
+  input.translate(camera_axis, millimetres);
+  state_->pose = input.pose();
+}
+
+void Tracker::nudge_rotation(Axis model_axis, double degrees) {
+  PoseInput input(state_->pose, state_->model.centre_mm);
+  input.rotate(model_axis, degrees);
+  state_->pose = input.pose();
+}
+
+std::vector<Eigen::Vector2d> Tracker::projected_contour() const {
+  std::vector<Eigen::Vector2d> pixels;
+  const View& view = state_->view_for(state_->pose);
+  for (const ContourPoint& point : view.points) {
+    const Eigen::Vector3d p_cam = state_->pose * point.position.cast<double>();
+    if (p_cam.z() < kMinDepthMm) continue;
+    if (auto pixel = state_->camera.project(p_cam)) pixels.push_back(*pixel);
+  }
+  return pixels;
+}
+
+const TrackerConfig& Tracker::config() const { return state_->config; }
+const Camera& Tracker::camera() const { return state_->camera; }
+const ViewpointModel& Tracker::model() const { return state_->model; }
+
+}  // namespace ttool::track
