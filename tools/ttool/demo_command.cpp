@@ -73,8 +73,8 @@ void register_demo(CLI::App& app) {
   demo->add_option("--out", o->out, "Folder for everything the demo writes")->capture_default_str();
   demo->add_option("--toolset", o->toolset, "Toolset recipe to build the library from")->capture_default_str();
   demo->footer(
-      "Stages run so far: parametric catalogue -> library -> validation -> previews -> TTool export.\n"
-      "Scanning, rendering and tracking join the demo as they are built.");
+      "Stages run so far: parametric catalogue -> library -> validation -> previews -> TTool export -> board -> rendered training images.\n"
+      "Scanning and tracking join the demo as they are built.");
   on_run(demo, [o] {
     const auto start = std::chrono::steady_clock::now();
     const std::string exe = self_executable();
@@ -91,12 +91,20 @@ void register_demo(CLI::App& app) {
     }
     // Stage 2: the same library as an existing TTool install reads it.
     run_step(exe, {"library", "export-ttool", "--library", library, "--out", (out / "ttool" / "config.yml").string()});
+    // Stage 3: the marker board a toolset owner prints to scan a new bit (A4, ChArUco).
+    run_step(exe, {"board", "--layout", "charuco", "--rows", "7", "--cols", "5", "--square", "36", "--marker", "27",
+                   "--out", (out / "board").string()});
+    // Stage 4: a few classifier training images of the library's tools through TTool's camera.
+    run_step(exe, {"render", "--recipe", std::string(TTOOL_RECIPES_DIR) + "/render/classifier.yaml", "--library", library,
+                   "--out", (out / "render" / "classifier").string(), "--count", "4", "--seed", "1"});
 
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf(
         "\ndemo finished in %.1f s. Look at:\n  %s/library/        the tool library (library.json, <id>/model.obj, tool.json)\n"
-        "  %s/previews/*.png  a picture of every tool\n  %s/ttool/config.yml the library as TTool's config\n",
-        seconds, out.c_str(), out.c_str(), out.c_str());
+        "  %s/previews/*.png  a picture of every tool\n  %s/ttool/config.yml the library as TTool's config\n"
+        "  %s/board/          a printable ChArUco board (board.pdf at 100 %%) and its board.yaml\n"
+        "  %s/render/classifier/mosaic.jpg  rendered training images (BOP, ImageFolder, COCO beside it)\n",
+        seconds, out.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
     return 0;
   });
 }
