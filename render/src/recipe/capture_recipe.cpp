@@ -153,12 +153,7 @@ SampledFrame sample_capture_frame(const Recipe& recipe, const RecipeInputs& inpu
   RecipeRandom light_rng(scene_seed, "lighting");
   frame.scene.environment = sample_environment(recipe.lighting, light_rng, kUp, Eigen::Vector3d::UnitX());
 
-  FrameInstance instance;
-  instance.tool_id = tool.id;
-  instance.obj_id = tool.obj_id;
-  instance.instance_id = 1;
-  instance.camera_from_model = world_from_camera.inverse() * board_from_model;
-  frame.instances.push_back(instance);
+  frame.instances.push_back(single_tool_instance(tool, world_from_camera.inverse() * board_from_model));
   return frame;
 }
 

@@ -70,12 +70,7 @@ SampledFrame sample_classifier_frame(const Recipe& recipe, const RecipeInputs& i
   add_clutter(frame.scene, s.clutter_boxes, eye.head<2>(), 1500.0, 6000.0, prop_rng);
   frame.scene.environment = sample_environment(recipe.lighting, light_rng, Eigen::Vector3d::UnitZ(), forward_level);
 
-  FrameInstance instance;
-  instance.tool_id = tool.id;
-  instance.obj_id = tool.obj_id;
-  instance.instance_id = 1;
-  instance.camera_from_model = camera_from_model;
-  frame.instances.push_back(instance);
+  frame.instances.push_back(single_tool_instance(tool, camera_from_model));
   return frame;
 }
 

@@ -45,6 +45,8 @@ EnvironmentDesc make_environment(const RecipeLighting& lighting, const Environme
 MaterialDesc sample_tool_finish(const ToolFinishWeights& weights, RecipeRandom& rng);
 SceneObject tool_object(const RecipeTool& tool, const Eigen::Isometry3d& world_from_model, MaterialDesc material,
                         std::uint16_t instance_id);
+// The label of the one tool every recipe frame shows (instance id 1, as tool_object is given).
+FrameInstance single_tool_instance(const RecipeTool& tool, const Eigen::Isometry3d& camera_from_model);
 // A box centred at the origin of `world_from_beam`, grain along its x axis.
 SceneObject timber_beam(const Eigen::Vector3d& size_mm, const Eigen::Isometry3d& world_from_beam, RecipeRandom& rng);
 // Level world: z up, the floor at z = 0.

@@ -48,6 +48,15 @@ MaterialDesc sample_tool_finish(const ToolFinishWeights& w, RecipeRandom& rng) {
   return paint;
 }
 
+FrameInstance single_tool_instance(const RecipeTool& tool, const Eigen::Isometry3d& camera_from_model) {
+  FrameInstance instance;
+  instance.tool_id = tool.id;
+  instance.obj_id = tool.obj_id;
+  instance.instance_id = 1;
+  instance.camera_from_model = camera_from_model;
+  return instance;
+}
+
 SceneObject tool_object(const RecipeTool& tool, const Eigen::Isometry3d& world_from_model, MaterialDesc material,
                         std::uint16_t instance_id) {
   SceneObject object;

@@ -155,12 +155,7 @@ SampledFrame sample_sequence_frame(const Recipe& recipe, const RecipeInputs& inp
   light.intensity *= 1.0 + 0.25 * std::sin(2.0 * M_PI * 1.5 * t + plan.flicker_phase);
   frame.scene.environment = make_environment(recipe.lighting, light, Eigen::Vector3d::UnitZ(), Eigen::Vector3d(d.x(), d.y(), 0.0));
 
-  FrameInstance instance;
-  instance.tool_id = tool.id;
-  instance.obj_id = tool.obj_id;
-  instance.instance_id = 1;
-  instance.camera_from_model = camera_from_model;
-  frame.instances.push_back(instance);
+  frame.instances.push_back(single_tool_instance(tool, camera_from_model));
   return frame;
 }
 
