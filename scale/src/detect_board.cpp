@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <map>
 #include <opencv2/aruco/charuco.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -25,6 +27,44 @@ std::vector<MarkerDetection> board_markers(const std::vector<MarkerDetection>& a
     if (count[m.id] == 1 && board.find_marker(m.id)) kept.push_back(m);
   }
   return kept;
+}
+
+// Bilinear grey level at a pixel (ttool convention: pixel centres on integers).
+double grey_at(const cv::Mat& grey, double x, double y) {
+  const int x0 = std::clamp(static_cast<int>(std::floor(x)), 0, grey.cols - 2);
+  const int y0 = std::clamp(static_cast<int>(std::floor(y)), 0, grey.rows - 2);
+  const double fx = std::clamp(x - x0, 0.0, 1.0), fy = std::clamp(y - y0, 0.0, 1.0);
+  const auto g = [&](int xx, int yy) { return static_cast<double>(grey.at<std::uint8_t>(yy, xx)); };
+  return (1 - fy) * ((1 - fx) * g(x0, y0) + fx * g(x0 + 1, y0)) + fy * ((1 - fx) * g(x0, y0 + 1) + fx * g(x0 + 1, y0 + 1));
+}
+
+// A chessboard corner is an X-junction: on a small circle around it the grey level alternates
+// light/dark four times and is point-symmetric (the same at opposite angles). A corner half hidden
+// by the tool or its stand, or one locked onto a shadow edge, is neither, and cornerSubPix would
+// still have put it somewhere a few pixels off.
+bool is_x_junction(const cv::Mat& grey, const cv::Point2f& corner, double radius) {
+  constexpr int kSamples = 32;
+  if (corner.x - radius < 0 || corner.y - radius < 0 || corner.x + radius > grey.cols - 1 ||
+      corner.y + radius > grey.rows - 1) {
+    return false;
+  }
+  std::array<double, kSamples> ring{};
+  for (int k = 0; k < kSamples; ++k) {
+    const double a = 2.0 * 3.14159265358979323846 * k / kSamples;
+    ring[static_cast<std::size_t>(k)] = grey_at(grey, corner.x + radius * std::cos(a), corner.y + radius * std::sin(a));
+  }
+  const auto [lo, hi] = std::minmax_element(ring.begin(), ring.end());
+  const double contrast = *hi - *lo;
+  if (contrast < 25.0) return false;
+  const double mid = 0.5 * (*hi + *lo);
+  int transitions = 0;
+  double asymmetry = 0.0;
+  for (int k = 0; k < kSamples; ++k) {
+    const double a = ring[static_cast<std::size_t>(k)], b = ring[static_cast<std::size_t>((k + 1) % kSamples)];
+    if ((a > mid) != (b > mid)) ++transitions;
+    asymmetry += std::abs(a - ring[static_cast<std::size_t>((k + kSamples / 2) % kSamples)]) / kSamples;
+  }
+  return transitions == 4 && asymmetry < 0.25 * contrast;
 }
 
 std::vector<CornerObservation> charuco_corners(const cv::Mat& grey, const Board& board,
@@ -65,6 +105,7 @@ std::vector<CornerObservation> charuco_corners(const cv::Mat& grey, const Board&
     // A corner that wanders off its estimate has locked onto something else: keep the estimate's id
     // only when refinement stayed within the window.
     if (cv::norm(point[0] - start) > window) continue;
+    if (!is_x_junction(grey, point[0], std::clamp(0.6 * window, 2.0, 4.0))) continue;
     out.push_back({chess_ids[i], {point[0].x, point[0].y}});
   }
   return out;

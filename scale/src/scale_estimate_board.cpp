@@ -83,7 +83,12 @@ ScaleEstimate fit_board(const Board& board, const std::vector<TriangulatedPoint>
   est.rms_mm = fit.rms;
   est.corners_used = fit.inlier_count;
   for (std::size_t i = 0; i < ids.size(); ++i) {
-    if (!fit.inliers[i]) est.outlier_ids.push_back(ids[i]);
+    if (!fit.inliers[i]) {
+      est.outlier_ids.push_back(ids[i]);
+    } else {
+      const auto k = static_cast<Eigen::Index>(i);
+      est.residuals_mm.push_back((fit.transform.apply(from.col(k)) - to.col(k)).norm());
+    }
   }
   if (est.corners_used < needed) too_few(est.corners_used, est.corners_observed, options);
 

@@ -106,32 +106,21 @@ std::optional<Residuals> refine(const std::vector<PosedView>& views, const std::
   return current;
 }
 
-}  // namespace
+struct Solved {
+  Triangulation triangulation;
+  std::vector<double> residuals_px;  // every kept observation's reprojection error
+};
 
-Triangulation triangulate(const std::vector<View>& views, const TriangulationOptions& options) {
-  std::vector<PosedView> posed;
-  for (const View& v : views) {
-    PosedView p{&v.camera, v.world_to_camera.linear(), v.world_to_camera.translation(), Eigen::Vector3d::Zero()};
-    p.centre = -p.R.transpose() * p.t;
-    posed.push_back(p);
-  }
-  // Rays by id; an id seen twice in one view keeps neither, since nothing tells which is right.
-  std::map<int, std::vector<Ray>> rays_by_id;
-  for (std::size_t vi = 0; vi < views.size(); ++vi) {
-    std::map<int, int> count;
-    for (const CornerObservation& o : views[vi].observations) ++count[o.corner_id];
-    for (const CornerObservation& o : views[vi].observations) {
-      if (count[o.corner_id] != 1) continue;
-      const auto ray = views[vi].camera.unproject(o.pixel);
-      if (!ray) continue;
-      rays_by_id[o.corner_id].push_back(
-          {static_cast<int>(vi), o.pixel, posed[vi].centre, (posed[vi].R.transpose() * *ray).normalized()});
-    }
-  }
-  Triangulation out;
-  out.ids_observed = static_cast<int>(rays_by_id.size());
+// Triangulates every id with reprojection gate `gate_px`.
+Solved solve_all(const std::vector<PosedView>& posed, const std::map<int, std::vector<Ray>>& all_rays,
+                 const TriangulationOptions& options, double gate_px) {
+  Solved solved;
+  Triangulation& out = solved.triangulation;
+  out.gate_px = gate_px;
+  out.ids_observed = static_cast<int>(all_rays.size());
   double pooled_sum = 0.0;
-  for (auto& [id, rays] : rays_by_id) {
+  for (const auto& [id, observed_rays] : all_rays) {
+    std::vector<Ray> rays = observed_rays;
     if (static_cast<int>(rays.size()) < std::max(2, options.min_views)) {
       ++out.ids_single_view;
       continue;
@@ -161,7 +150,7 @@ Triangulation triangulate(const std::vector<View>& views, const TriangulationOpt
           worst = i;
         }
       }
-      if (worst_px <= options.max_reprojection_px) break;
+      if (worst_px <= gate_px) break;
       rays.erase(rays.begin() + worst);
       solution.reset();
     }
@@ -181,10 +170,49 @@ Triangulation triangulate(const std::vector<View>& views, const TriangulationOpt
     p.ray_angle_deg = widest_angle_deg(rays);
     pooled_sum += p.sum_squared_px;
     out.pooled_dof += 2 * p.views_used - 3;
+    for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(rays.size()); ++i) {
+      solved.residuals_px.push_back(solution->r.segment<2>(2 * i).norm());
+    }
     out.points.push_back(p);
   }
   out.pooled_sigma_px = out.pooled_dof > 0 ? std::sqrt(pooled_sum / out.pooled_dof) : 0.0;
-  return out;
+  return solved;
+}
+
+}  // namespace
+
+Triangulation triangulate(const std::vector<View>& views, const TriangulationOptions& options) {
+  std::vector<PosedView> posed;
+  for (const View& v : views) {
+    PosedView p{&v.camera, v.world_to_camera.linear(), v.world_to_camera.translation(), Eigen::Vector3d::Zero()};
+    p.centre = -p.R.transpose() * p.t;
+    posed.push_back(p);
+  }
+  // Rays by id; an id seen twice in one view keeps neither, since nothing tells which is right.
+  std::map<int, std::vector<Ray>> rays_by_id;
+  for (std::size_t vi = 0; vi < views.size(); ++vi) {
+    std::map<int, int> count;
+    for (const CornerObservation& o : views[vi].observations) ++count[o.corner_id];
+    for (const CornerObservation& o : views[vi].observations) {
+      if (count[o.corner_id] != 1) continue;
+      const auto ray = views[vi].camera.unproject(o.pixel);
+      if (!ray) continue;
+      rays_by_id[o.corner_id].push_back(
+          {static_cast<int>(vi), o.pixel, posed[vi].centre, (posed[vi].R.transpose() * *ray).normalized()});
+    }
+  }
+  Solved first = solve_all(posed, rays_by_id, options, options.max_reprojection_px);
+  if (options.adaptive_gate_sigmas > 0.0 && !first.residuals_px.empty()) {
+    // The robust sigma of one pixel coordinate from the median observation residual (for a 2D
+    // Gaussian the residual norm's median is 1.1774 sigma).
+    std::vector<double> residuals = first.residuals_px;
+    std::nth_element(residuals.begin(), residuals.begin() + static_cast<std::ptrdiff_t>(residuals.size() / 2),
+                     residuals.end());
+    const double sigma = residuals[residuals.size() / 2] / 1.1774;
+    const double gate = std::clamp(options.adaptive_gate_sigmas * sigma, options.min_gate_px, options.max_reprojection_px);
+    if (gate < options.max_reprojection_px) return solve_all(posed, rays_by_id, options, gate).triangulation;
+  }
+  return first.triangulation;
 }
 
 std::vector<CornerObservation> marker_centre_observations(const View& view) {

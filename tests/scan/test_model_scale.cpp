@@ -73,7 +73,8 @@ TEST(ModelScale, RecoversScaleAndBoardFrameFromAnArbitrarySfmFrame) {
   const double mm_per_unit = 173.2;
   const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1, 0.4).normalized()).toRotationMatrix();
   const ttool::SparseModel sfm = ttool::transformed(scene.metric, 1.0 / mm_per_unit, R, Eigen::Vector3d(0.4, -2, 3));
-  const ttool::scan::ModelScale s = ttool::scan::scale_model(sfm, scene.detections, board);
+  // The similarity alone first: the scene's cameras are exact, so only the fit moves them.
+  const ttool::scan::ModelScale s = ttool::scan::scale_model(sfm, scene.detections, board, {}, std::nullopt);
   const double rel = s.estimate.mm_per_unit / mm_per_unit - 1.0;
   double worst_centre = 0.0;
   for (const auto& [id, image] : scene.metric.images)
@@ -87,6 +88,20 @@ TEST(ModelScale, RecoversScaleAndBoardFrameFromAnArbitrarySfmFrame) {
   EXPECT_LT(mm_per_unit, s.estimate.ci_high);
   EXPECT_LT(s.estimate.rms_mm, 0.1);
   EXPECT_LT(worst_centre, 0.5);
+
+  // Then with the board bundle adjustment. The scene has no SfM points, so every camera becomes a
+  // resection from its own ~48 noisy corners: within a millimetre, and the board refit stays at 1.
+  const ttool::scan::ModelScale b = ttool::scan::scale_model(sfm, scene.detections, board);
+  ASSERT_TRUE(b.bundle && b.after_bundle);
+  double worst_bundled = 0.0;
+  for (const auto& [id, image] : scene.metric.images)
+    worst_bundled = std::max(worst_bundled, (b.metric.images.at(id).centre() - image.centre()).norm());
+  std::printf("[ measured ] with the board bundle: board %.3f -> %.3f px RMS, refit %+.4f %%, worst camera centre %.3f mm\n",
+              b.bundle->board_rms_px_before, b.bundle->board_rms_px_after, 100 * (b.after_bundle->mm_per_unit - 1.0),
+              worst_bundled);
+  EXPECT_LT(b.bundle->board_rms_px_after, b.bundle->board_rms_px_before + 1e-9);
+  EXPECT_LT(std::abs(b.after_bundle->mm_per_unit - 1.0), 2e-4);
+  EXPECT_LT(worst_bundled, 1.0);
 }
 
 TEST(ModelScale, BoardInOnePhotoOnlyIsRefused) {

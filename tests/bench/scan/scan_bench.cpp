@@ -2,7 +2,6 @@
 // registered photos and the mean camera-centre error after a similarity to the ground truth, in
 // mm, for ttool's COLMAP driver and for plain COLMAP defaults run the same way.
 #include <fmt/format.h>
-#include <sys/utsname.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -12,8 +11,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
-#include <thread>
 
+#include "bench_machine.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/scale/similarity.hpp"
 #include "ttool/scan/image_set.hpp"
@@ -40,21 +39,6 @@ GroundTruth read_gt(const fs::path& file) {
     for (int c = 0; c < 3; ++c) gt.K(r, c) = v[static_cast<std::size_t>(3 * r + c)];
   gt.centre_mm = 1000.0 * Eigen::Vector3d(v[21], v[22], v[23]);
   return gt;
-}
-
-std::string machine() {
-  utsname u{};
-  uname(&u);
-  std::string cpu = "unknown CPU";
-  std::ifstream info("/proc/cpuinfo");
-  for (std::string line; std::getline(info, line);) {
-    if (line.rfind("model name", 0) == 0) {
-      cpu = line.substr(line.find(':') + 2);
-      break;
-    }
-  }
-  return fmt::format("{} {} {} {}; {}; {} cores", u.sysname, u.release, u.version, u.machine, cpu,
-                     std::thread::hardware_concurrency());
 }
 
 struct Row {
@@ -124,7 +108,7 @@ int main(int argc, char** argv) {
     const Eigen::Matrix3d& K = gt.begin()->second.K;
     const ttool::Camera known = ttool::Camera::pinhole(width, height, K(0, 0), K(1, 1), K(0, 2), K(1, 2)).scaled(scale);
 
-    std::printf("machine: %s\n", machine().c_str());
+    std::printf("machine: %s\n", ttool::bench::machine_description().c_str());
     std::printf("fountain-P11: %zu photos at %dx%d (scale %.3g of 3072x2048)\n", names.size(), known.width(),
                 known.height(), scale);
     std::vector<Row> rows;

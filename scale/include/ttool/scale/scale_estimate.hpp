@@ -32,6 +32,7 @@ struct ScaleEstimate {
   int corners_triangulated = 0;   // triangulated from >= 2 views within the reprojection gate
   int corners_used = 0;           // inliers of the similarity
   std::vector<int> outlier_ids;   // triangulated but rejected by the similarity fit
+  std::vector<double> residuals_mm;  // per corner used: distance to its printed position after the fit
   double pixel_sigma = 0.0;       // pooled reprojection noise of the triangulation, px
 
   // Half the interval's width relative to the scale: a length L measured in the model is

@@ -20,6 +20,11 @@ struct View {
 
 struct TriangulationOptions {
   double max_reprojection_px = 2.0;  // an observation further than this from the solution is dropped
+  // A second pass tightens the gate to this many robust sigmas of the first pass's residuals
+  // (never below min_gate_px): a corner the tool half hides snaps a few px off, well inside 2 px
+  // of a noisy solution but far outside the 0.1 px that clean corners reach. 0 disables it.
+  double adaptive_gate_sigmas = 4.0;
+  double min_gate_px = 0.3;
   double min_ray_angle_deg = 2.0;    // the widest angle between the rays of a point
   int min_views = 2;
   int max_iterations = 30;           // Levenberg–Marquardt iterations per solve
@@ -48,12 +53,13 @@ struct Triangulation {
   // are no degrees of freedom.
   double pooled_sigma_px = 0.0;
   int pooled_dof = 0;
+  double gate_px = 0.0;        // the gate the final pass used
 };
 
 // Every id seen in at least min_views views: a linear solution (least squares midpoint of the
 // undistorted rays), refined by Levenberg–Marquardt on the reprojection error through each
 // view's real camera model, then gated by reprojection error and solved again until no
-// observation is dropped.
+// observation is dropped; then once more with the adaptive gate.
 Triangulation triangulate(const std::vector<View>& views, const TriangulationOptions& options = {});
 
 // The observations of marker centres (id 20000 + m) in each view: the intersection of the marker
