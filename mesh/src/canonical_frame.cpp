@@ -1,0 +1,393 @@
+// The canonical frame of a closed tool model from its volume moments; conventions in
+// docs/canonical-frame.md, method and accuracy in docs/wrap.md.
+#include "ttool/mesh/canonical_frame.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "ttool/core/error.hpp"
+#include "ttool/mesh/parametric/typology_registry.hpp"
+
+namespace ttool::mesh {
+
+namespace {
+
+// Volume, centroid and central second moment (∫ (x - g)(x - g)^T dV / V) of a closed mesh,
+// summed over the signed tetrahedra from a reference point near the mesh (less cancellation).
+struct VolumeMoments {
+  double volume = 0.0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d spread = Eigen::Matrix3d::Zero();
+};
+
+VolumeMoments volume_moments(const TriangleMesh& mesh) {
+  Eigen::Vector3d reference = Eigen::Vector3d::Zero();
+  for (const auto& v : mesh.vertices) reference += v;
+  reference /= static_cast<double>(mesh.vertices.size());
+
+  double volume = 0.0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (const auto& f : mesh.faces) {
+    const Eigen::Vector3d a = mesh.vertices[f[0]] - reference;
+    const Eigen::Vector3d b = mesh.vertices[f[1]] - reference;
+    const Eigen::Vector3d c = mesh.vertices[f[2]] - reference;
+    const double det = a.dot(b.cross(c));
+    const Eigen::Vector3d sum = a + b + c;
+    volume += det / 6.0;
+    first += det / 24.0 * sum;
+    // ∫ x x^T over the tetrahedron (0, a, b, c) = det / 120 (a a^T + b b^T + c c^T + s s^T).
+    second += det / 120.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
+  }
+  VolumeMoments m;
+  m.volume = volume;
+  if (!(std::abs(volume) > 0.0)) return m;
+  const Eigen::Vector3d g = first / volume;
+  m.centroid = reference + g;
+  m.spread = second / volume - g * g.transpose();
+  return m;
+}
+
+// An orthonormal basis whose z is `axis`; x and y are then fixed by the caller.
+Eigen::Vector3d any_perpendicular(const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d helper = std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return axis.cross(helper).normalized();
+}
+
+Eigen::Isometry3d frame_from(const Eigen::Vector3d& x, const Eigen::Vector3d& z, const Eigen::Vector3d& origin) {
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Matrix3d R;
+  R.row(0) = x.transpose();
+  R.row(1) = y.transpose();
+  R.row(2) = z.transpose();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = -R * origin;
+  return T;
+}
+
+struct AxialRange {
+  double min = std::numeric_limits<double>::infinity();
+  double max = -std::numeric_limits<double>::infinity();
+};
+
+AxialRange axial_range(const TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis) {
+  AxialRange r;
+  for (const auto& v : mesh.vertices) {
+    const double t = (v - centre).dot(axis);
+    r.min = std::min(r.min, t);
+    r.max = std::max(r.max, t);
+  }
+  return r;
+}
+
+double max_radius(const TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis) {
+  double r = 0.0;
+  for (const auto& v : mesh.vertices) {
+    const Eigen::Vector3d d = v - centre;
+    r = std::max(r, (d - d.dot(axis) * axis).norm());
+  }
+  return r;
+}
+
+// The surface's second moment about the axis, in the plane (u, w), over the slab
+// lo <= t <= hi along the axis: every face is clipped to the slab, so a few large faces (a
+// plate-built spade paddle has 138) count exactly as much of themselves as lies inside.
+struct SlabMoment {
+  Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
+  double area = 0.0;
+  double mean_t = 0.0;
+};
+
+SlabMoment slab_moment(const TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                       const Eigen::Vector3d& u, const Eigen::Vector3d& w, double lo, double hi) {
+  SlabMoment m;
+  std::vector<Eigen::Vector3d> polygon, clipped;
+  auto clip = [&](double bound, double side) {  // keeps side * (t - bound) >= 0
+    clipped.clear();
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+      const Eigen::Vector3d& p = polygon[i];
+      const Eigen::Vector3d& q = polygon[(i + 1) % polygon.size()];
+      const double dp = side * (p.dot(axis) - bound), dq = side * (q.dot(axis) - bound);
+      if (dp >= 0.0) clipped.push_back(p);
+      if ((dp >= 0.0) != (dq >= 0.0)) clipped.push_back(p + dp / (dp - dq) * (q - p));
+    }
+    polygon.swap(clipped);
+  };
+  for (const auto& f : mesh.faces) {
+    polygon = {mesh.vertices[f[0]] - centre, mesh.vertices[f[1]] - centre, mesh.vertices[f[2]] - centre};
+    clip(lo, 1.0);
+    clip(hi, -1.0);
+    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
+      const Eigen::Vector3d& a = polygon[0];
+      const Eigen::Vector3d& b = polygon[k];
+      const Eigen::Vector3d& c = polygon[k + 1];
+      const double area = 0.5 * (b - a).cross(c - a).norm();
+      const Eigen::Vector2d qa(a.dot(u), a.dot(w)), qb(b.dot(u), b.dot(w)), qc(c.dot(u), c.dot(w));
+      const Eigen::Vector2d sum = qa + qb + qc;
+      // ∫ q q^T dA over a triangle = A / 12 (sum of q_i q_i^T + (sum q_i)(sum q_i)^T).
+      m.spread += area / 12.0 * (qa * qa.transpose() + qb * qb.transpose() + qc * qc.transpose() + sum * sum.transpose());
+      m.area += area;
+      m.mean_t += area * (a + b + c).dot(axis) / 3.0;
+    }
+  }
+  if (m.area > 0.0) m.mean_t /= m.area;
+  return m;
+}
+
+double major_angle(const Eigen::Matrix2d& spread) {
+  return 0.5 * std::atan2(2.0 * spread(0, 1), spread(0, 0) - spread(1, 1));
+}
+
+// How elongated the slab's section is: 1 for a round one.
+double anisotropy(const Eigen::Matrix2d& spread) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(spread);
+  const double small = solver.eigenvalues()(0), large = solver.eigenvalues()(1);
+  return small > 0.0 ? large / small : std::numeric_limits<double>::infinity();
+}
+
+// The width direction of the bit's point at its very tip: the lips of a twist drill, the paddle
+// of a spade bit, the spurs of a brad point. The point's section turns along a fluted bit, so
+// the directions of two slabs below the tip are extrapolated linearly to the tip; a flat bit
+// gives the same direction in both.
+Eigen::Vector3d tip_width_direction(const TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                                    double tip, double zone) {
+  const Eigen::Vector3d u = any_perpendicular(axis);
+  const Eigen::Vector3d w = axis.cross(u);
+  const SlabMoment lower = slab_moment(mesh, centre, axis, u, w, tip - zone, tip - 0.5 * zone);
+  const SlabMoment upper = slab_moment(mesh, centre, axis, u, w, tip - 0.5 * zone, tip);
+  double angle = major_angle(lower.spread + upper.spread);
+  constexpr double kElongated = 1.5;
+  if (anisotropy(lower.spread) > kElongated && anisotropy(upper.spread) > kElongated && upper.mean_t > lower.mean_t) {
+    const double a_lower = major_angle(lower.spread), a_upper = major_angle(upper.spread);
+    double turn = a_upper - a_lower;  // directions are modulo a half turn
+    turn -= M_PI * std::round(turn / M_PI);
+    angle = a_upper + turn * (tip - upper.mean_t) / (upper.mean_t - lower.mean_t);
+  }
+  return (std::cos(angle) * u + std::sin(angle) * w).normalized();
+}
+
+// Makes the sign of an in-plane direction deterministic when the tool is symmetric under a half
+// turn: the component of largest magnitude is positive.
+Eigen::Vector3d canonical_sign(const Eigen::Vector3d& d) {
+  Eigen::Index largest = 0;
+  d.cwiseAbs().maxCoeff(&largest);
+  return d[largest] < 0.0 ? Eigen::Vector3d(-d) : d;
+}
+
+// The centre of a saw blade: a circle fitted to the tooth tips in the blade plane, not the
+// centroid, because the part of the blade in the slotted stand is missing from a scan.
+Eigen::Vector3d tooth_circle_centre(const TriangleMesh& mesh, const Eigen::Vector3d& centroid, const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d u = any_perpendicular(axis);
+  const Eigen::Vector3d w = axis.cross(u);
+  std::vector<Eigen::Vector2d> plane;
+  plane.reserve(mesh.vertices.size());
+  for (const auto& v : mesh.vertices) plane.emplace_back((v - centroid).dot(u), (v - centroid).dot(w));
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (int iteration = 0; iteration < 8; ++iteration) {
+    double r_max = 0.0;
+    for (const auto& p : plane) r_max = std::max(r_max, (p - c).norm());
+    const double band = 0.01 * r_max;  // the tooth tips; a tooth is several per cent of the radius high
+    // Kasa fit: |p|^2 = 2 c.p + k, linear in (c, k).
+    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (const auto& p : plane) {
+      if ((p - c).norm() < r_max - band) continue;
+      const Eigen::Vector3d row(2.0 * p.x(), 2.0 * p.y(), 1.0);
+      normal += row * row.transpose();
+      rhs += row * p.squaredNorm();
+    }
+    const Eigen::Vector3d solution = normal.ldlt().solve(rhs);
+    if (!solution.allFinite()) break;
+    const Eigen::Vector2d next = solution.head<2>();
+    const bool converged = (next - c).norm() < 1e-9 * r_max;
+    c = next;
+    if (converged) break;
+  }
+  return centroid + c.x() * u + c.y() * w;
+}
+
+// Which way the teeth point about +axis: positive when counter-clockwise seen from +axis. The
+// steep rake face of each tooth faces forward, its gentle back faces backward; the signed square
+// of the tangential normal component weighs the steep faces more (the plain sum is zero).
+double tooth_handedness(const TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                        double radius) {
+  double s = 0.0;
+  for (const auto& f : mesh.faces) {
+    const Eigen::Vector3d& a = mesh.vertices[f[0]];
+    const Eigen::Vector3d& b = mesh.vertices[f[1]];
+    const Eigen::Vector3d& c = mesh.vertices[f[2]];
+    const Eigen::Vector3d area_normal = 0.5 * (b - a).cross(c - a);
+    const double area = area_normal.norm();
+    if (!(area > 0.0)) continue;
+    const Eigen::Vector3d n = area_normal / area;
+    Eigen::Vector3d radial = (a + b + c) / 3.0 - centre;
+    radial -= radial.dot(axis) * axis;
+    if (radial.norm() < 0.8 * radius || std::abs(n.dot(axis)) > 0.5) continue;
+    const double tangential = n.dot(axis.cross(radial.normalized()));
+    s += area * tangential * std::abs(tangential);
+  }
+  return s;
+}
+
+// Teeth on -x: the toothed edge has more side area than the straight back.
+double toothed_edge_sign(const TriangleMesh& mesh, const Eigen::Vector3d& x) {
+  double plus = 0.0, minus = 0.0;
+  for (const auto& f : mesh.faces) {
+    const Eigen::Vector3d area_normal =
+        0.5 * (mesh.vertices[f[1]] - mesh.vertices[f[0]]).cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]);
+    const double area = area_normal.norm();
+    if (!(area > 0.0)) continue;
+    const double along = area_normal.dot(x) / area;
+    if (along > 0.3) plus += area;
+    if (along < -0.3) minus += area;
+  }
+  return minus - plus;
+}
+
+CanonicalFrame bit_frame(const TriangleMesh& mesh, const VolumeMoments& m, const Eigen::Matrix3d& axes,
+                         const CanonicalFrameOptions& o) {
+  Eigen::Vector3d z = axes.col(2);  // largest spread: along the bit
+  if (z.dot(o.up) < 0.0) z = -z;
+  const AxialRange range = axial_range(mesh, m.centroid, z);
+  const double radius = max_radius(mesh, m.centroid, z);
+  // The point of a bit (twist drill: about 0.3 D long) holds its orientation feature.
+  const Eigen::Vector3d x = canonical_sign(tip_width_direction(mesh, m.centroid, z, range.max, 0.6 * radius));
+  const Eigen::Vector3d origin = m.centroid + (range.min - o.hidden_length_mm) * z;
+  CanonicalFrame frame;
+  frame.canonical_from_input = frame_from(x, z, origin);
+  frame.length_mm = range.max - range.min + o.hidden_length_mm;
+  frame.diameter_mm = 2.0 * radius;
+  frame.convention = fmt::format(
+      "z is the principal axis of inertia towards the tip, the origin is on it {:.3f} mm below the lowest visible "
+      "point (the given hidden shank length), x follows the widest direction of the point, and the sign of x is "
+      "arbitrary because bits are symmetric under a half turn.",
+      o.hidden_length_mm);
+  return frame;
+}
+
+CanonicalFrame disc_frame(const TriangleMesh& mesh, const VolumeMoments& m, const Eigen::Matrix3d& axes,
+                          const CanonicalFrameOptions& o) {
+  Eigen::Vector3d z = axes.col(0);  // smallest spread: across the plate
+  const Eigen::Vector3d in_plane_centre = tooth_circle_centre(mesh, m.centroid, z);
+  // The mid-plane passes through the centroid: the plate is symmetric about it, stand or not.
+  const Eigen::Vector3d centre = in_plane_centre - (in_plane_centre - m.centroid).dot(z) * z;
+  const double radius = max_radius(mesh, centre, z);
+  const double handedness = tooth_handedness(mesh, centre, z, radius);
+  if (handedness < 0.0) z = -z;
+  Eigen::Vector3d x = o.up - o.up.dot(z) * z;
+  if (x.norm() < 1e-6) x = any_perpendicular(z);
+  x.normalize();
+  const AxialRange range = axial_range(mesh, centre, z);
+  CanonicalFrame frame;
+  frame.canonical_from_input = frame_from(x, z, centre);
+  frame.length_mm = range.max - range.min;
+  frame.diameter_mm = 2.0 * radius;
+  frame.convention = fmt::format(
+      "z is the arbor axis (least spread), signed so the teeth point counter-clockwise seen from +z{}, the origin is "
+      "the centre of the circle through the tooth tips on the mid-plane, and x is the up direction in the blade "
+      "plane because the teeth cannot be told apart.",
+      handedness == 0.0 ? " (no tooth asymmetry found, so that sign is arbitrary)" : "");
+  return frame;
+}
+
+CanonicalFrame bar_frame(const TriangleMesh& mesh, const VolumeMoments& m, const Eigen::Matrix3d& axes,
+                         const CanonicalFrameOptions& o) {
+  Eigen::Vector3d z = axes.col(2);
+  if (z.dot(o.up) < 0.0) z = -z;
+  Eigen::Vector3d y = axes.col(0);  // across the thickness
+  y -= y.dot(z) * z;
+  y.normalize();
+  Eigen::Vector3d x = y.cross(z);
+  if (toothed_edge_sign(mesh, x) < 0.0) {
+    x = -x;
+    y = -y;
+  }
+  const AxialRange range = axial_range(mesh, m.centroid, z);
+  // The centre line at the mount end: the middle of the width and thickness of the last 2 %.
+  const double slice = std::max(2.0, 0.02 * (range.max - range.min));
+  Eigen::Vector2d lo(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  for (const auto& v : mesh.vertices) {
+    const Eigen::Vector3d d = v - m.centroid;
+    if (d.dot(z) > range.min + slice) continue;
+    const Eigen::Vector2d q(d.dot(x), d.dot(y));
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const Eigen::Vector2d mid = 0.5 * (lo + hi);
+  const Eigen::Vector3d origin = m.centroid + mid.x() * x + mid.y() * y + (range.min - o.hidden_length_mm) * z;
+  double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo;
+  for (const auto& v : mesh.vertices) {
+    x_lo = std::min(x_lo, (v - origin).dot(x));
+    x_hi = std::max(x_hi, (v - origin).dot(x));
+  }
+  CanonicalFrame frame;
+  frame.canonical_from_input = frame_from(x, z, origin);
+  frame.length_mm = range.max - range.min + o.hidden_length_mm;
+  frame.diameter_mm = x_hi - x_lo;
+  frame.convention = fmt::format(
+      "z is the principal axis of inertia away from the mount, y is across the thickness, x is signed so the side "
+      "with more edge area (the teeth) is on -x (arbitrary for a bar with cutters on both edges), and the origin is "
+      "on the centre line {:.3f} mm below the lowest visible point (the given hidden length).",
+      o.hidden_length_mm);
+  return frame;
+}
+
+}  // namespace
+
+ToolShape tool_shape_of_id(const std::string& tool_id) {
+  const Typology* typology = typology_of_id(tool_id);
+  if (typology == nullptr) {
+    throw Error(fmt::format("tool id '{}' starts with no known typology; use one of: {}.", tool_id, typology_list()));
+  }
+  const std::string& name = typology->name;
+  if (name == "circular_saw_blade") return ToolShape::disc;
+  if (name == "saber_saw_blade" || name == "chain_saw_blade" || name == "chain_swordsaw_blade") return ToolShape::bar;
+  return ToolShape::bit;
+}
+
+CanonicalFrame canonical_frame(const TriangleMesh& mesh, const CanonicalFrameOptions& options) {
+  if (mesh.faces.empty() || mesh.vertices.empty()) {
+    throw Error("canonical frame: the mesh has no faces; wrap the scan into a closed mesh first.");
+  }
+  if (!options.up.allFinite() || options.up.norm() < 1e-9) {
+    throw Error("canonical frame: the up direction is zero; give the direction from the stand towards the tip.");
+  }
+  if (!std::isfinite(options.hidden_length_mm) || options.hidden_length_mm < 0.0) {
+    throw Error(fmt::format("canonical frame: the hidden length is {} mm; give the shank length hidden in the stand "
+                            "(0 or more).",
+                            options.hidden_length_mm));
+  }
+  const VolumeMoments m = volume_moments(mesh);
+  if (!(m.volume > 0.0)) {
+    throw Error(fmt::format("canonical frame: the mesh encloses a volume of {:.3g} mm^3; it must be closed and "
+                            "outward-oriented (run the wrap and its QA).",
+                            m.volume));
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(m.spread);
+  const Eigen::Matrix3d axes = solver.eigenvectors();  // columns by ascending spread
+  CanonicalFrameOptions o = options;
+  o.up.normalize();
+  switch (options.shape) {
+    case ToolShape::disc: return disc_frame(mesh, m, axes, o);
+    case ToolShape::bar: return bar_frame(mesh, m, axes, o);
+    case ToolShape::bit: break;
+  }
+  return bit_frame(mesh, m, axes, o);
+}
+
+TriangleMesh transformed_mesh(const TriangleMesh& mesh, const Eigen::Isometry3d& T) {
+  TriangleMesh out = mesh;
+  for (auto& v : out.vertices) v = T * v;
+  const Eigen::Matrix3f R = T.linear().cast<float>();
+  for (auto& b : out.brush) b = R * b;
+  return out;
+}
+
+}  // namespace ttool::mesh

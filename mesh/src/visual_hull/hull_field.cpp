@@ -1,0 +1,131 @@
+#include "hull_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+namespace ttool::mesh::hull_detail {
+
+namespace {
+
+constexpr double kEdgeBlurPx = 1.0;
+
+// Zero halfway between an inside and an outside pixel centre, so that bilinear reading puts the
+// boundary on the pixel edge (masks are sampled at pixel centres).
+cv::Mat signed_distance_image(const cv::Mat& mask) {
+  cv::Mat inside = mask != 0;
+  cv::Mat outside = mask == 0;
+  cv::Mat to_outside;
+  cv::Mat to_inside;
+  cv::distanceTransform(inside, to_outside, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  cv::distanceTransform(outside, to_inside, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  cv::Mat sdf(mask.size(), CV_32F);
+  for (int y = 0; y < mask.rows; ++y) {
+    const std::uint8_t* in = inside.ptr<std::uint8_t>(y);
+    const float* d_out = to_outside.ptr<float>(y);
+    const float* d_in = to_inside.ptr<float>(y);
+    float* s = sdf.ptr<float>(y);
+    for (int x = 0; x < mask.cols; ++x) s[x] = in[x] ? -(d_out[x] - 0.5f) : (d_in[x] - 0.5f);
+  }
+  // The zero level of a binary mask is a staircase; a pixel-wide blur puts it on the edge's mean
+  // line (a quarter of the error on straight edges, measured) at the price of rounding corners.
+  cv::GaussianBlur(sdf, sdf, cv::Size(5, 5), kEdgeBlurPx, kEdgeBlurPx, cv::BORDER_REPLICATE);
+  return sdf;
+}
+
+double bilinear(const cv::Mat& image, double u, double v) {
+  const double uc = std::clamp(u, 0.0, static_cast<double>(image.cols - 1));
+  const double vc = std::clamp(v, 0.0, static_cast<double>(image.rows - 1));
+  const int x0 = std::min(static_cast<int>(uc), image.cols - 2 < 0 ? 0 : image.cols - 2);
+  const int y0 = std::min(static_cast<int>(vc), image.rows - 2 < 0 ? 0 : image.rows - 2);
+  const int x1 = std::min(x0 + 1, image.cols - 1);
+  const int y1 = std::min(y0 + 1, image.rows - 1);
+  const double a = uc - x0;
+  const double b = vc - y0;
+  const float* r0 = image.ptr<float>(y0);
+  const float* r1 = image.ptr<float>(y1);
+  return (1 - b) * ((1 - a) * r0[x0] + a * r0[x1]) + b * ((1 - a) * r1[x0] + a * r1[x1]);
+}
+
+}  // namespace
+
+double box_signed_distance(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d below = box.min() - x;
+  const Eigen::Vector3d above = x - box.max();
+  const Eigen::Vector3d outside = below.cwiseMax(above);
+  const double inside_depth = outside.maxCoeff();
+  if (inside_depth <= 0.0) return inside_depth;
+  return outside.cwiseMax(0.0).norm();
+}
+
+HullField::HullField(const std::vector<HullView>& views) {
+  views_.reserve(views.size());
+  for (const HullView& v : views) {
+    View view{v.camera, v.camera_from_world.linear(), v.camera_from_world.translation(), signed_distance_image(v.mask),
+              2.0 / (v.camera.fx() + v.camera.fy())};
+    views_.push_back(std::move(view));
+  }
+  for (int i = 0; i < view_count(); ++i) active_.push_back(i);
+}
+
+void HullField::select(std::vector<int> active_views, int max_disagreeing, int min_views_seeing) {
+  active_ = std::move(active_views);
+  max_disagreeing_ = std::max(0, max_disagreeing);
+  min_views_seeing_ = std::max({1, min_views_seeing, max_disagreeing_ + 1});
+}
+
+double HullField::view_value(const View& view, const Eigen::Vector3d& x) const {
+  const Eigen::Vector3d p = view.rotation * x + view.translation;
+  const auto pixel = view.camera.project(p);
+  if (!pixel || !view.camera.contains(*pixel)) return std::numeric_limits<double>::quiet_NaN();
+  return bilinear(view.signed_distance_px, pixel->x(), pixel->y()) * p.z() * view.mm_per_px_at_unit_depth;
+}
+
+void HullField::per_view(const Eigen::Vector3d& x, std::vector<double>& values) const {
+  values.resize(views_.size());
+  for (std::size_t i = 0; i < views_.size(); ++i) values[i] = view_value(views_[i], x);
+}
+
+Eigen::Isometry3d HullField::camera_from_world(int view) const {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = views_[static_cast<std::size_t>(view)].rotation;
+  pose.translation() = views_[static_cast<std::size_t>(view)].translation;
+  return pose;
+}
+
+double HullField::evaluate_excluding(const Eigen::Vector3d& x, int excluded, double above) const {
+  const double clip = bounds_.isEmpty() ? -kUnseen : box_signed_distance(bounds_, x);
+  // Far outside the bounds nothing else matters (and the box is exact).
+  if (clip > 0.0) return clip;
+  thread_local std::vector<double> seen;
+  seen.clear();
+  int excluding = 0;
+  for (const int index : active_) {
+    if (index == excluded) continue;
+    const double value = view_value(views_[static_cast<std::size_t>(index)], x);
+    if (std::isnan(value)) continue;
+    seen.push_back(value);
+    // The (m+1)-th largest is at least the smallest of m+1 values above the bound.
+    if (value > above && ++excluding > max_disagreeing_) return std::max(value, above + 1e-9);
+  }
+  const int needed = excluded >= 0 ? std::max(max_disagreeing_ + 1, min_views_seeing_ - 1) : min_views_seeing_;
+  if (static_cast<int>(seen.size()) < needed) return kUnseen;
+  const auto rank = seen.begin() + max_disagreeing_;
+  std::nth_element(seen.begin(), rank, seen.end(), std::greater<double>());
+  return std::max(*rank, clip);
+}
+
+Eigen::Vector3d HullField::gradient(const Eigen::Vector3d& x, double value, double step) const {
+  Eigen::Vector3d g;
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d[a] = step;
+    g[a] = evaluate(x + d) - value;
+  }
+  const double n = g.norm();
+  return n > 0.0 ? Eigen::Vector3d(g / n) : Eigen::Vector3d::Zero();
+}
+
+}  // namespace ttool::mesh::hull_detail

@@ -1,0 +1,150 @@
+// The canonical frame recovered from catalogue models moved by random rigid motions: the
+// generator's own frame is the truth (docs/canonical-frame.md).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "test_data.hpp"
+#include "test_mesh_qa_shapes.hpp"
+#include "ttool/core/error.hpp"
+#include "ttool/mesh/canonical_frame.hpp"
+#include "ttool/mesh/parametric/parametric_tool.hpp"
+#include "ttool/mesh/parametric/toolset.hpp"
+
+namespace {
+
+using namespace ttool::mesh;
+
+ttool::TriangleMesh catalogue_model(const std::string& id) {
+  static const Toolset toolset = read_toolset(ttool::test::source_dir() / "recipes/toolsets/ttool-paper.yaml");
+  return generate_parametric_tool(resolve_parametric_tool(id, &toolset), GenerationOptions{});
+}
+
+Eigen::Isometry3d random_motion(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = q.normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)) * 200.0;
+  return T;
+}
+
+double degrees_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+}
+
+struct Recovered {
+  double axis_deg;
+  double origin_mm;
+  double x_deg_mod_half_turn;  // angle between the x axes, ignoring the sign
+  bool axis_sign_right;
+  CanonicalFrame frame;
+};
+
+// Moves the model by a random motion, recovers the frame, and compares it with the motion.
+Recovered recover(const ttool::TriangleMesh& model, ToolShape shape, std::uint64_t seed) {
+  const Eigen::Isometry3d input_from_canonical = random_motion(seed);
+  CanonicalFrameOptions options;
+  options.shape = shape;
+  // Bits stand tip up; a blade stands on its edge, up along its +x.
+  options.up = input_from_canonical.linear() * (shape == ToolShape::disc ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ());
+  const CanonicalFrame frame = canonical_frame(transformed_mesh(model, input_from_canonical), options);
+  const Eigen::Isometry3d error = frame.canonical_from_input * input_from_canonical;  // identity when exact
+  Recovered r;
+  r.axis_deg = degrees_between(error.linear() * Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ());
+  r.axis_sign_right = (error.linear() * Eigen::Vector3d::UnitZ()).z() > 0.0;
+  r.origin_mm = error.translation().norm();
+  const Eigen::Vector3d x = error.linear() * Eigen::Vector3d::UnitX();
+  r.x_deg_mod_half_turn = std::min(degrees_between(x, Eigen::Vector3d::UnitX()), degrees_between(-x, Eigen::Vector3d::UnitX()));
+  r.frame = frame;
+  return r;
+}
+
+void print(const std::string& id, const Recovered& r) {
+  std::printf("[ figures  ] %s: axis %.4f deg, origin %.4f mm, x (mod 180) %.3f deg, length %.3f mm, diameter %.3f mm\n",
+              id.c_str(), r.axis_deg, r.origin_mm, r.x_deg_mod_half_turn, r.frame.length_mm, r.frame.diameter_mm);
+}
+
+TEST(CanonicalFrame, TwistDrillBitAxisOriginAndSizeFromAnyPose) {
+  const auto model = catalogue_model("twist_drill_bit_32_165");
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const Recovered r = recover(model, ToolShape::bit, seed);
+    print("twist_drill_bit_32_165", r);
+    EXPECT_LT(r.axis_deg, 0.1);
+    EXPECT_TRUE(r.axis_sign_right);
+    EXPECT_LT(r.origin_mm, 0.05);
+    EXPECT_NEAR(r.frame.length_mm, 165.0, 0.05);
+    EXPECT_NEAR(r.frame.diameter_mm, 32.0, 0.05);
+    // x is the point's principal direction, not yet the lips: the helix turns the point's
+    // section (docs/wrap.md); the sign of the figure is what is pinned here.
+    EXPECT_NEAR(r.x_deg_mod_half_turn, 16.7, 0.5);
+  }
+}
+
+TEST(CanonicalFrame, SpadeBitPaddleLiesAlongX) {
+  const auto model = catalogue_model("spade_drill_bit_25_150");
+  for (std::uint64_t seed : {4, 5}) {
+    const Recovered r = recover(model, ToolShape::bit, seed);
+    print("spade_drill_bit_25_150", r);
+    EXPECT_LT(r.axis_deg, 0.1);
+    EXPECT_TRUE(r.axis_sign_right);
+    EXPECT_LT(r.origin_mm, 0.05);
+    EXPECT_NEAR(r.frame.length_mm, 150.0, 0.05);
+    EXPECT_LT(r.x_deg_mod_half_turn, 0.5);
+  }
+}
+
+TEST(CanonicalFrame, SelfFeedingBitAxisAndOrigin) {
+  const auto model = catalogue_model("self_feeding_bit_40_90");
+  const Recovered r = recover(model, ToolShape::bit, 6);
+  print("self_feeding_bit_40_90", r);
+  EXPECT_LT(r.axis_deg, 0.1);
+  EXPECT_LT(r.origin_mm, 0.05);
+  EXPECT_NEAR(r.frame.length_mm, 90.0, 0.05);
+}
+
+TEST(CanonicalFrame, CircularSawBladeArborAxisCentreAndToothDirection) {
+  const auto model = catalogue_model("circular_saw_blade_makita_190");
+  for (std::uint64_t seed : {7, 8}) {
+    const Recovered r = recover(model, ToolShape::disc, seed);
+    print("circular_saw_blade_makita_190", r);
+    EXPECT_LT(r.axis_deg, 0.1);  // signed: the teeth point counter-clockwise about +z
+    EXPECT_LT(r.origin_mm, 0.05);
+    EXPECT_NEAR(r.frame.diameter_mm, 190.0, 0.05);
+    EXPECT_LT(r.x_deg_mod_half_turn, 1e-6);  // x is the given up direction
+  }
+}
+
+TEST(CanonicalFrame, HiddenShankMovesTheOriginDownTheAxis) {
+  const auto model = catalogue_model("twist_drill_bit_32_165");
+  CanonicalFrameOptions options;
+  options.up = Eigen::Vector3d::UnitZ();
+  options.hidden_length_mm = 25.0;
+  const auto frame = canonical_frame(model, options);
+  EXPECT_NEAR(frame.length_mm, 190.0, 0.05);
+  EXPECT_NEAR((frame.canonical_from_input * Eigen::Vector3d::Zero()).z(), 25.0, 0.05);
+}
+
+TEST(CanonicalFrame, RefusesOpenOrInsideOutMeshes) {
+  auto message = [](auto&& f) -> std::string {
+    try {
+      f();
+    } catch (const ttool::Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(message([] { canonical_frame(ttool::TriangleMesh{}, CanonicalFrameOptions{}); }).find("no faces"),
+            std::string::npos);
+  const auto inside_out = ttool::test::inverted(ttool::test::polygon_prism(16, 5.0, 40.0));
+  EXPECT_NE(message([&] { canonical_frame(inside_out, CanonicalFrameOptions{}); }).find("volume"), std::string::npos);
+  EXPECT_EQ(tool_shape_of_id("circular_saw_blade_makita_190"), ToolShape::disc);
+  EXPECT_EQ(tool_shape_of_id("self_feeding_bit_40_90"), ToolShape::bit);
+  EXPECT_EQ(tool_shape_of_id("chain_saw_blade_f_250"), ToolShape::bar);
+  EXPECT_NE(message([] { tool_shape_of_id("hammer_20"); }).find("hammer_20"), std::string::npos);
+}
+
+}  // namespace

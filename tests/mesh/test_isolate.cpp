@@ -1,0 +1,108 @@
+// Isolation on exact silhouettes of convex parts: a Ø16 hexagonal "bit" standing in a 32 mm
+// square, 30 mm high stand block on the board, with a clutter cube beside it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "test_visual_hull_fixtures.hpp"
+#include "ttool/core/error.hpp"
+#include "ttool/mesh/isolate.hpp"
+
+namespace tmesh = ttool::mesh;
+namespace tt = ttool::test;
+
+namespace {
+
+constexpr double kStandTop = 30.0;  // height above the board
+constexpr double kRadius = 8.0;     // the hexagon's circumradius
+
+struct StandScene {
+  tt::ConvexSolid bit = tt::vertical_prism(6, kRadius, -5.0, -110.0, Eigen::Vector2d::Zero());
+  tt::ConvexSolid stand = tt::box_solid(Eigen::Vector3d(-16, -16, -kStandTop), Eigen::Vector3d(16, 16, 0));
+  tt::ConvexSolid clutter = tt::box_solid(Eigen::Vector3d(36, -50, -12), Eigen::Vector3d(48, -38, 0));
+  tt::RingCameras rings = tt::capture_rings(Eigen::Vector3d(0, 0, -55), 400.0, 800, 800, 1400.0, {25.0, 45.0, 65.0}, 8, 5);
+  Eigen::AlignedBox3d bounds{Eigen::Vector3d(-60, -60, -125), Eigen::Vector3d(60, 60, -0.5)};
+
+  // Isolation reads the 1 mm occupancy; 1 mm points are plenty to check which ones it keeps.
+  tmesh::CarvedHull carve(const std::vector<tt::ConvexSolid>& solids, double voxel = 1.0) const {
+    tmesh::HullOptions o;
+    o.bounds_mm = bounds;
+    o.voxel_mm = voxel;
+    return tmesh::carve_visual_hull(tt::hull_views(solids, rings), o);
+  }
+};
+
+const StandScene& stand_scene() {
+  static const StandScene scene;
+  return scene;
+}
+
+double height(const Eigen::Vector3d& p) { return -p.z(); }
+double radial(const Eigen::Vector3d& p) { return std::hypot(p.x(), p.y()); }
+
+}  // namespace
+
+TEST(Isolate, CutsTheStandAtItsNeckAndDropsClutter) {
+  const StandScene& scene = stand_scene();
+  const tmesh::CarvedHull hull = scene.carve({scene.bit, scene.stand, scene.clutter});
+  const tmesh::IsolatedTool tool = tmesh::isolate_tool_head(hull, tmesh::IsolationOptions{});
+  std::printf("[ isolate  ] %zu of %zu points kept; stand face %.2f mm, cut %.2f mm; %zu parts dropped\n", tool.points.size(),
+              hull.points.size(), tool.stand_face_height_mm, tool.stand_top_height_mm, tool.components_dropped);
+  std::printf("[ isolate  ] section areas from %.1f mm:", tool.profile_base_height_mm);
+  for (std::size_t b = 0; b < tool.section_area_mm2.size() && b < 70; ++b) std::printf(" %.0f", tool.section_area_mm2[b]);
+  std::printf("\n");
+  ASSERT_TRUE(tool.stand_found);
+  EXPECT_NEAR(tool.stand_face_height_mm, kStandTop, 1.5);
+  // Cameras 25° above the board see past the bit onto the face, so a roof of uncarvable volume
+  // stands on the face up to its diagonal (45 mm) · tan 25° = 21 mm: the cut lies between.
+  EXPECT_GT(tool.stand_top_height_mm, kStandTop);
+  EXPECT_LT(tool.stand_top_height_mm, kStandTop + 22.0);
+  EXPECT_GE(tool.components_dropped, 1u);
+  ASSERT_EQ(tool.points.size(), tool.normals.size());
+  double top = 0.0;
+  double widest = 0.0;
+  std::size_t near_clutter = 0;
+  for (const auto& p : tool.points) {
+    EXPECT_GE(height(p), tool.stand_top_height_mm);
+    top = std::max(top, height(p));
+    if (height(p) > tool.stand_top_height_mm + 2.0) widest = std::max(widest, radial(p));
+    if (p.x() > 30.0) ++near_clutter;
+  }
+  std::printf("[ isolate  ] kept top %.2f mm (bit top 110), widest radius 2 mm above the cut %.2f mm (hexagon 8)\n", top, widest);
+  EXPECT_EQ(near_clutter, 0u);
+  EXPECT_GT(top, 109.0);
+  EXPECT_LT(widest, kRadius * 1.1);  // no skirt of roof left on the bit
+  // Every kept point is a hull point.
+  EXPECT_LT(tool.points.size(), hull.points.size());
+}
+
+TEST(Isolate, WithoutAStandKeepsTheWholeToolAndDropsClutter) {
+  const StandScene& scene = stand_scene();
+  const tmesh::CarvedHull hull = scene.carve({scene.bit, scene.clutter});
+  const tmesh::IsolatedTool tool = tmesh::isolate_tool_head(hull, tmesh::IsolationOptions{});
+  std::printf("[ isolate  ] no stand: %zu of %zu points kept, %zu parts dropped\n", tool.points.size(), hull.points.size(),
+              tool.components_dropped);
+  EXPECT_FALSE(tool.stand_found);
+  EXPECT_EQ(tool.stand_top_height_mm, 0.0);
+  EXPECT_EQ(tool.components_dropped, 1u);
+  std::size_t clutter_points = 0;
+  for (const auto& p : hull.points) clutter_points += p.x() > 30.0 ? 1 : 0;
+  EXPECT_GT(clutter_points, 100u);
+  EXPECT_EQ(tool.points.size(), hull.points.size() - clutter_points);
+}
+
+TEST(Isolate, RejectsAnEmptyHullAndABadUpDirection) {
+  tmesh::CarvedHull empty;
+  EXPECT_THROW(tmesh::isolate_tool_head(empty, tmesh::IsolationOptions{}), ttool::Error);
+  const StandScene& scene = stand_scene();
+  const tmesh::CarvedHull hull = scene.carve({scene.bit}, 2.0);
+  tmesh::IsolationOptions o;
+  o.up = Eigen::Vector3d::Zero();
+  try {
+    tmesh::isolate_tool_head(hull, o);
+    ADD_FAILURE() << "a zero up direction was accepted";
+  } catch (const ttool::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("IsolationOptions::up"), std::string::npos);
+  }
+}

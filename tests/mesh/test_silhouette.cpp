@@ -1,0 +1,224 @@
+// The silhouette segmenter on photos drawn here: a checker print seen by a pinhole camera, with
+// and without an upright cylinder, in shadow, washed out; and the mask files.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "test_data.hpp"
+#include "test_silhouette_synthetic.hpp"
+#include "ttool/core/atomic_file.hpp"
+#include "ttool/core/error.hpp"
+#include "ttool/mesh/silhouette.hpp"
+
+using namespace ttool;
+using ttool::test::photograph;
+
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Silhouette, ExpectedBoardMatchesTheDrawnPrint) {
+  const auto scene = photograph(test::camera_looking_at_board(50.0, 30.0, 320.0), 0.0, 0.0, 255.0, 0.0);
+  const auto volume = mesh::default_capture_volume(scene.board);
+  const auto rays = mesh::trace_pixel_rays(scene.camera, scene.camera_from_world, volume);
+  const auto expected = mesh::expected_board(scene.board, rays);
+  cv::Mat gray;
+  cv::cvtColor(scene.photo, gray, cv::COLOR_BGR2GRAY);
+  // Inside the page (away from its edge, where the table mixes in), prediction and drawing agree.
+  cv::Mat inner;
+  cv::erode(expected.on_page, inner, cv::Mat(), cv::Point(-1, -1), 2);
+  cv::Mat drawn;
+  gray.convertTo(drawn, CV_32F, 1.0 / 255.0);
+  const double mean_error = cv::mean(cv::abs(drawn - expected.luminance), inner)[0];
+  EXPECT_LT(mean_error, 0.03) << "mean |drawn - expected| on the page, 0..1";
+  EXPECT_GT(cv::countNonZero(inner), 10000);
+  // The board centre is in the volume's projection, an image corner above the horizon is not on the page.
+  EXPECT_EQ(expected.on_page.at<std::uint8_t>(0, 0), 0);
+}
+
+TEST(Silhouette, PhotometricFitFindsPaperAndInkLevels) {
+  const auto scene = photograph(test::camera_looking_at_board(60.0, 0.0, 300.0), 0.0, 0.0, 200.0, 40.0);
+  const auto volume = mesh::default_capture_volume(scene.board);
+  const auto rays = mesh::trace_pixel_rays(scene.camera, scene.camera_from_world, volume);
+  const auto expected = mesh::expected_board(scene.board, rays);
+  cv::Mat gray;
+  cv::cvtColor(scene.photo, gray, cv::COLOR_BGR2GRAY);
+  const auto fit = mesh::fit_board_photometry(gray, expected, rays, {});
+  EXPECT_GT(fit.explained_fraction, 0.95);
+  EXPECT_NEAR(cv::mean(fit.contrast, expected.on_page)[0], 160.0, 3.0);
+}
+
+TEST(Silhouette, CylinderOnTheBoardIsSegmented) {
+  for (const double elevation : {35.0, 65.0}) {
+    const auto scene = photograph(test::camera_looking_at_board(elevation, 20.0, 300.0), 8.0, 70.0);
+    const auto volume = mesh::default_capture_volume(scene.board);
+    const auto silhouette = mesh::segment_silhouette(scene.photo, scene.camera, scene.camera_from_world, scene.board, volume);
+    const double iou = test::iou(silhouette.mask, scene.truth);
+    const double missed = cv::countNonZero((scene.truth > 0) & (silhouette.mask == 0)) / static_cast<double>(cv::countNonZero(scene.truth));
+    std::cout << "elevation " << elevation << ": IoU " << iou << ", missed " << missed << ", confidence "
+              << silhouette.confidence << "\n";
+    // The cylinder is only about 30 x 80 px, so a one-pixel band round it is already ~8% of IoU.
+    EXPECT_GT(iou, 0.82) << "elevation " << elevation;
+    EXPECT_LT(missed, 0.05) << "elevation " << elevation;
+    EXPECT_GT(silhouette.confidence, 0.3) << silhouette.note;
+  }
+}
+
+TEST(Silhouette, AShadowOnThePrintIsBoardNotObject) {
+  auto scene = photograph(test::camera_looking_at_board(60.0, 0.0, 300.0), 0.0, 0.0);
+  // Halve the light over a band across the board: the print still shows through.
+  const cv::Rect band(100, 90, 120, 40);
+  cv::Mat region = scene.photo(band);
+  region.convertTo(region, -1, 0.5);
+  const auto volume = mesh::default_capture_volume(scene.board);
+  const auto rays = mesh::trace_pixel_rays(scene.camera, scene.camera_from_world, volume);
+  const auto expected = mesh::expected_board(scene.board, rays);
+  cv::Mat gray;
+  cv::cvtColor(scene.photo, gray, cv::COLOR_BGR2GRAY);
+  const auto fit = mesh::fit_board_photometry(gray, expected, rays, {});
+  const cv::Mat verdicts = mesh::board_verdicts(gray, expected, fit, {});
+  const cv::Mat in_band = cv::Mat::zeros(gray.size(), CV_8UC1);
+  in_band(band).setTo(255);
+  // Where the shadowed print has texture (square edges) the correlation test calls it board.
+  cv::Mat edges;
+  cv::Laplacian(expected.luminance, edges, CV_32F);
+  const cv::Mat textured = (cv::abs(edges) > 0.05) & in_band & expected.on_page;
+  const double board_share = cv::countNonZero((verdicts == mesh::kBoard) & textured) / static_cast<double>(cv::countNonZero(textured));
+  EXPECT_GT(board_share, 0.9);
+  const auto silhouette = mesh::segment_silhouette(scene.photo, scene.camera, scene.camera_from_world, scene.board, volume);
+  // Untextured shadowed paper is only "darker", so GrabCut may keep some of it (carving removes
+  // plane-level blobs); measured 20% of the band.
+  EXPECT_LT(cv::countNonZero(silhouette.mask & in_band), 0.25 * band.area());
+}
+
+TEST(Silhouette, AnEmptyBoardGivesNoMaskAndNoConfidence) {
+  const auto scene = photograph(test::camera_looking_at_board(45.0, 60.0, 300.0), 0.0, 0.0);
+  const auto volume = mesh::default_capture_volume(scene.board);
+  const auto silhouette = mesh::segment_silhouette(scene.photo, scene.camera, scene.camera_from_world, scene.board, volume);
+  EXPECT_LT(cv::countNonZero(silhouette.mask), 50);
+  EXPECT_LT(silhouette.confidence, 0.2);
+  EXPECT_FALSE(silhouette.note.empty());
+}
+
+TEST(Silhouette, AHiddenBoardGivesLowConfidence) {
+  auto scene = photograph(test::camera_looking_at_board(50.0, 0.0, 300.0), 8.0, 70.0);
+  // A sheet over the board: a flat grey photo the print cannot explain.
+  scene.photo.setTo(cv::Scalar(128, 128, 128));
+  cv::circle(scene.photo, cv::Point(160, 110), 20, cv::Scalar(40, 90, 160), cv::FILLED);
+  const auto volume = mesh::default_capture_volume(scene.board);
+  const auto silhouette = mesh::segment_silhouette(scene.photo, scene.camera, scene.camera_from_world, scene.board, volume);
+  EXPECT_LT(silhouette.confidence, 0.2);
+  EXPECT_FALSE(silhouette.note.empty());
+}
+
+TEST(Silhouette, TheSameInputsGiveTheSameMask) {
+  const auto scene = photograph(test::camera_looking_at_board(40.0, 10.0, 300.0), 8.0, 70.0);
+  const auto volume = mesh::default_capture_volume(scene.board);
+  const auto a = mesh::segment_silhouette(scene.photo, scene.camera, scene.camera_from_world, scene.board, volume);
+  const auto b = mesh::segment_silhouette(scene.photo, scene.camera, scene.camera_from_world, scene.board, volume);
+  EXPECT_EQ(cv::countNonZero(a.mask != b.mask), 0);
+  EXPECT_EQ(a.confidence, b.confidence);
+}
+
+TEST(Silhouette, SeveralViewsAreBoundedByEachOther) {
+  std::vector<mesh::SilhouetteView> views;
+  std::vector<cv::Mat> truths;
+  mesh::BoardAppearance board;
+  for (int i = 0; i < 6; ++i) {
+    const auto scene = photograph(test::camera_looking_at_board(i % 2 ? 60.0 : 35.0, 60.0 * i, 300.0), 8.0, 70.0);
+    views.push_back({scene.photo, scene.camera, scene.camera_from_world});
+    truths.push_back(scene.truth);
+    board = scene.board;
+  }
+  const auto silhouettes = mesh::segment_silhouettes(views, board, mesh::default_capture_volume(board));
+  ASSERT_EQ(silhouettes.size(), views.size());
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    ASSERT_GT(cv::countNonZero(truths[i]), 500) << "view " << i << " must see the cylinder";
+    const double iou = test::iou(silhouettes[i].mask, truths[i]);
+    const double missed = cv::countNonZero((truths[i] > 0) & (silhouettes[i].mask == 0)) / static_cast<double>(cv::countNonZero(truths[i]));
+    std::cout << "view " << i << ": IoU " << iou << ", missed " << missed << ", confidence " << silhouettes[i].confidence << "\n";
+    EXPECT_GT(iou, 0.8) << "view " << i;
+    EXPECT_LT(missed, 0.05) << "view " << i;
+  }
+}
+
+TEST(Silhouette, WrongPhotoSizeIsRefused) {
+  const auto scene = photograph(test::camera_looking_at_board(40.0, 10.0, 300.0), 0.0, 0.0);
+  cv::Mat small;
+  cv::resize(scene.photo, small, cv::Size(160, 120));
+  const std::string message = error_of([&] {
+    mesh::segment_silhouette(small, scene.camera, scene.camera_from_world, scene.board, mesh::default_capture_volume(scene.board));
+  });
+  EXPECT_NE(message.find("160x120"), std::string::npos) << message;
+}
+
+TEST(Silhouette, DefaultVolumeIsTheColumnAboveThePage) {
+  const auto board = test::checker_board();
+  const auto volume = mesh::default_capture_volume(board, 200.0);
+  EXPECT_DOUBLE_EQ(volume.box_mm.min().x(), -8.0);
+  EXPECT_DOUBLE_EQ(volume.box_mm.max().y(), 168.0);
+  EXPECT_DOUBLE_EQ(volume.box_mm.min().z(), -200.0);
+  EXPECT_LT(volume.box_mm.max().z(), 0.0);
+}
+
+TEST(SilhouetteFiles, UserMaskIsThresholdedAndChecked) {
+  const auto dir = test::scratch_dir("silhouette_user_mask");
+  const Camera camera = Camera::pinhole(64, 48, 60.0, 60.0, 31.5, 23.5);
+  cv::Mat mask(48, 64, CV_8UC3, cv::Scalar(0, 0, 0));
+  mask(cv::Rect(10, 10, 20, 20)).setTo(cv::Scalar(200, 200, 200));
+  mask(cv::Rect(40, 10, 5, 5)).setTo(cv::Scalar(100, 100, 100));  // below the threshold
+  cv::imwrite((dir / "ok.png").string(), mask);
+  const cv::Mat read = mesh::read_user_mask(dir / "ok.png", camera);
+  EXPECT_EQ(read.type(), CV_8UC1);
+  EXPECT_EQ(cv::countNonZero(read), 400);
+
+  cv::imwrite((dir / "small.png").string(), cv::Mat(24, 32, CV_8UC1, cv::Scalar(255)));
+  const std::string size = error_of([&] { mesh::read_user_mask(dir / "small.png", camera); });
+  EXPECT_NE(size.find("small.png"), std::string::npos) << size;
+  EXPECT_NE(size.find("32x24"), std::string::npos) << size;
+  const std::string missing = error_of([&] { mesh::read_user_mask(dir / "none.png", camera); });
+  EXPECT_NE(missing.find("none.png"), std::string::npos) << missing;
+  write_file_atomic(dir / "text.png", "not an image");
+  const std::string corrupt = error_of([&] { mesh::read_user_mask(dir / "text.png", camera); });
+  EXPECT_NE(corrupt.find("text.png"), std::string::npos) << corrupt;
+  cv::imwrite((dir / "deep.png").string(), cv::Mat(48, 64, CV_16UC1, cv::Scalar(1000)));
+  const std::string deep = error_of([&] { mesh::read_user_mask(dir / "deep.png", camera); });
+  EXPECT_NE(deep.find("8-bit"), std::string::npos) << deep;
+}
+
+TEST(SilhouetteFiles, MasksAndConfidencesAreWrittenIdentically) {
+  const auto dir = test::scratch_dir("silhouette_files");
+  mesh::Silhouette s;
+  s.mask = cv::Mat::zeros(48, 64, CV_8UC1);
+  s.mask(cv::Rect(5, 5, 10, 10)).setTo(255);
+  s.confidence = 0.87654;
+  mesh::Silhouette low = s;
+  low.confidence = 0.1;
+  low.note = "Low for a reason.";
+  mesh::write_silhouettes(dir / "a", {"000000.jpg", "sub/000001.jpg"}, {s, low});
+  mesh::write_silhouettes(dir / "b", {"000000.jpg", "sub/000001.jpg"}, {s, low});
+  EXPECT_EQ(read_file(dir / "a" / "silhouettes.json"), read_file(dir / "b" / "silhouettes.json"));
+  EXPECT_EQ(read_file(dir / "a" / "sub" / "000001.jpg.png"), read_file(dir / "b" / "sub" / "000001.jpg.png"));
+  const auto json = nlohmann::json::parse(read_file(dir / "a" / "silhouettes.json"));
+  EXPECT_EQ(json.at("format"), "ttool-silhouettes");
+  EXPECT_DOUBLE_EQ(json.at("images").at(0).at("confidence").get<double>(), 0.8765);
+  EXPECT_EQ(json.at("images").at(1).at("mask"), "sub/000001.jpg.png");
+  EXPECT_EQ(json.at("images").at(1).at("mask_pixels"), 100);
+  const cv::Mat back = cv::imread((dir / "a" / "000000.jpg.png").string(), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(cv::countNonZero(back != s.mask), 0);
+  const std::string mismatch = error_of([&] { mesh::write_silhouettes(dir / "c", {"x"}, {s, low}); });
+  EXPECT_NE(mismatch.find("1 image names for 2"), std::string::npos) << mismatch;
+}
