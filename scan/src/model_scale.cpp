@@ -7,7 +7,8 @@
 namespace ttool::scan {
 
 ModelScale scale_model(const SparseModel& model, const std::map<std::string, scale::BoardDetection>& detections,
-                       const scale::Board& board, const scale::ScaleOptions& options) {
+                       const scale::Board& board, const scale::ScaleOptions& options,
+                       const std::optional<scale::BoardBundleOptions>& bundle) {
   std::vector<scale::View> views;
   for (const auto& [id, image] : model.images) {
     const auto it = detections.find(image.name);
@@ -25,6 +26,25 @@ ModelScale scale_model(const SparseModel& model, const std::map<std::string, sca
   out.estimate = scale::estimate_scale_from_board(board, views, options);
   const scale::Similarity& s = out.estimate.sfm_to_board;
   out.metric = transformed(model, s.scale, s.rotation, s.translation);
+  if (!bundle) return out;
+
+  // Corners the similarity rejected (misprinted, mislabelled) must not hold the cameras.
+  std::map<int, Eigen::Vector3d> board_points;
+  for (const scale::BoardPoint& c : board.all_corners()) board_points[c.id] = c.position_mm;
+  for (int id : out.estimate.outlier_ids) board_points.erase(id);
+  std::map<int, std::vector<scale::CornerObservation>> corners;
+  for (const auto& [id, image] : out.metric.images) {
+    const auto it = detections.find(image.name);
+    if (it != detections.end()) corners[id] = it->second.corners;
+  }
+  out.bundle = scale::refine_with_board(out.metric, corners, board_points, *bundle);
+  std::vector<scale::View> refined;
+  for (const auto& [id, image] : out.metric.images) {
+    const auto it = corners.find(id);
+    if (it == corners.end() || it->second.empty()) continue;
+    refined.push_back({image.name, out.metric.cameras.at(image.camera_id), image.camera_from_world, it->second});
+  }
+  out.after_bundle = scale::estimate_scale_from_board(board, refined, options);
   return out;
 }
 

@@ -146,9 +146,12 @@ ScanResult run_scan(const ScanOptions& o) {
   nlohmann::json scale_json = nullptr;
   nlohmann::json board_json = nullptr;
   if (board) {
-    const ModelScale ms = scale_model(sfm_result.model, board_check->detections, *board, o.scale);
+    if (o.board_bundle) spdlog::info("scaling, then refining the cameras against the board");
+    const ModelScale ms = scale_model(sfm_result.model, board_check->detections, *board, o.scale, o.board_bundle);
     result.model = ms.metric;
     result.scale = ms.estimate;
+    result.bundle = ms.bundle;
+    result.after_bundle = ms.after_bundle;
     const auto& e = ms.estimate;
     scale_json = {{"mm_per_unit", e.mm_per_unit},
                   {"ci_low", e.ci_low},
@@ -161,8 +164,30 @@ ScanResult run_scan(const ScanOptions& o) {
                   {"corners_triangulated", e.corners_triangulated},
                   {"corners_used", e.corners_used},
                   {"outlier_ids", e.outlier_ids},
+                  {"residuals_mm", e.residuals_mm},
                   {"tool_length_mm", o.tool_length_mm},
                   {"tool_length_error_mm", e.length_error_mm(o.tool_length_mm)}};
+    if (ms.bundle && ms.after_bundle) {
+      const auto& b = *ms.bundle;
+      const auto& a = *ms.after_bundle;
+      scale_json["board_bundle"] = {{"iterations", b.iterations},
+                                    {"point_observations", b.point_observations},
+                                    {"board_observations", b.board_observations},
+                                    {"observations_dropped", b.observations_dropped},
+                                    {"point_rms_px_before", b.point_rms_px_before},
+                                    {"point_rms_px_after", b.point_rms_px_after},
+                                    {"board_rms_px_before", b.board_rms_px_before},
+                                    {"board_rms_px_after", b.board_rms_px_after}};
+      scale_json["after_bundle"] = {{"mm_per_unit", a.mm_per_unit},
+                                    {"ci_low", a.ci_low},
+                                    {"ci_high", a.ci_high},
+                                    {"relative_half_width", a.relative_half_width()},
+                                    {"rms_mm", a.rms_mm},
+                                    {"pixel_sigma_px", a.pixel_sigma},
+                                    {"corners_used", a.corners_used},
+                                    {"residuals_mm", a.residuals_mm},
+                                    {"tool_length_error_mm", a.length_error_mm(o.tool_length_mm)}};
+    }
     board_json = {{"file", o.board->string()},
                   {"layout", std::string(scale::to_string(board->spec.layout))},
                   {"dictionary", board->spec.dictionary},

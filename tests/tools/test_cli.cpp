@@ -51,7 +51,7 @@ namespace {
 // Stages whose issues have not landed say so in one sentence and exit non-zero.
 // Remove a stage from this list when it is built.
 TEST(Cli, StagesNotBuiltYetSaySoAndFail) {
-  for (const char* stage : {"scale", "mesh"}) {
+  for (const char* stage : {"scale"}) {
     const auto r = ttool::test::run_command(ttool_cmd(stage));
     EXPECT_EQ(r.exit_code, 3) << stage;
     EXPECT_NE(r.output.find("is not built yet"), std::string::npos) << stage << ": " << r.output;

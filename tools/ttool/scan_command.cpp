@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "mesh_stage_options.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/scan/scan.hpp"
 
@@ -29,8 +30,10 @@ void register_scan(CLI::App& app) {
     double tool_length = scan::ScanOptions{}.tool_length_mm;
     std::string colmap;
     bool no_progress = false;
+    bool no_board_bundle = false;
   };
   auto o = std::make_shared<Options>();
+  auto mesh_options = std::make_shared<MeshStageCliOptions>();
   command->add_option("IMAGES", o->images, "Folder of photos (.jpg .png .tif ...)")->required();
   command->add_option("--board", o->board, "board.yaml of the printed board (from `ttool board`); without it the model has no scale");
   command->add_option("--camera", o->camera, "OpenCV calibration YAML of the camera; self-calibrated when absent");
@@ -45,13 +48,25 @@ void register_scan(CLI::App& app) {
   command->add_option("--tool-length", o->tool_length, "Length in mm whose implied scale error is reported")->capture_default_str();
   command->add_option("--colmap", o->colmap, "COLMAP executable (default: $TTOOL_COLMAP, else colmap on PATH)");
   command->add_flag("--no-progress", o->no_progress, "No progress bars");
+  add_mesh_stage_options(command, *mesh_options, /*required=*/false);
+  command->add_flag("--no-board-bundle", o->no_board_bundle,
+                    "Keep COLMAP's cameras as the board similarity moved them (skip refining them against the board)");
   command->footer(
       "Examples:\n"
       "  ttool scan photos/ --board board/board.yaml --out scans/drill\n"
       "  ttool scan photos/ --board board/board.yaml --camera calib.yml --out scans/drill\n"
       "  ttool scan photos/ --out scans/test        (no board: reconstructs without scale)\n"
+      "  ttool scan photos/ --board board/board.yaml --camera calib.yml --out scans/drill \\\n"
+      "      --tool twist_drill_bit_8_120 --library lib --hidden-length 25   (the one command: into the library)\n"
       "Errors and their fixes: docs/scan.md.");
-  on_run(command, [o] {
+  on_run(command, [o, mesh_options] {
+    const bool into_library = !mesh_options->tool.empty() || !mesh_options->library.empty();
+    if (into_library && (mesh_options->tool.empty() || mesh_options->library.empty())) {
+      throw Error("--tool and --library go together: give both to put the scanned tool into a library.");
+    }
+    if (into_library && o->board.empty()) {
+      throw Error("a library model must be in millimetres, so --tool needs --board board.yaml (made by `ttool board`).");
+    }
     scan::ScanOptions s;
     s.images = o->images;
     if (!o->board.empty()) s.board = o->board;
@@ -71,6 +86,7 @@ void register_scan(CLI::App& app) {
     s.sfm.progress = !o->no_progress;
     if (!(o->tool_length > 0.0)) throw Error("--tool-length must be a positive length in mm, e.g. 250.");
     s.tool_length_mm = o->tool_length;
+    if (o->no_board_bundle) s.board_bundle.reset();
     const auto start = std::chrono::steady_clock::now();
     const scan::ScanResult r = scan::run_scan(s);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -83,7 +99,17 @@ void register_scan(CLI::App& app) {
                   "over %d corners\n",
                   e.mm_per_unit, 100.0 * e.confidence, e.ci_low, e.ci_high, 100.0 * e.relative_half_width(), e.rms_mm,
                   e.corners_used);
-      std::printf("a %.0f mm tool length is uncertain by about +-%.3f mm\n", s.tool_length_mm, e.length_error_mm(s.tool_length_mm));
+      if (r.bundle && r.after_bundle) {
+        const auto& b = *r.bundle;
+        const auto& a = *r.after_bundle;
+        std::printf("cameras refined against the board: board corners %.3f -> %.3f px RMS, SfM points %.3f -> %.3f px; "
+                    "board refit %+.4f %% (+-%.4f %%), residual RMS %.3f mm\n",
+                    b.board_rms_px_before, b.board_rms_px_after, b.point_rms_px_before, b.point_rms_px_after,
+                    100.0 * (a.mm_per_unit - 1.0), 100.0 * a.relative_half_width(), a.rms_mm);
+      }
+      const auto& final_fit = r.after_bundle ? *r.after_bundle : e;
+      std::printf("a %.0f mm tool length is uncertain by about +-%.3f mm\n", s.tool_length_mm,
+                  final_fit.length_error_mm(s.tool_length_mm));
     } else {
       std::fprintf(stderr,
                    "\n*** WARNING: NO SCALE. The model is in COLMAP's arbitrary units, not millimetres. ***\n"
@@ -92,7 +118,13 @@ void register_scan(CLI::App& app) {
     if (!r.warnings.empty()) std::printf("%zu warnings (listed in scan.json)\n", r.warnings.size());
     std::printf("wrote %s/sparse (%s) and %s/scan.json\n", o->out.c_str(), r.scale ? "mm, board frame" : "no scale",
                 o->out.c_str());
-    return 0;
+    if (!into_library) return 0;
+    mesh_options->no_progress = o->no_progress;
+    scan::MeshStageOptions m = to_mesh_stage_options(*mesh_options);
+    m.workdir = o->out;
+    m.images = o->images;
+    m.board = o->board;
+    return run_mesh_stage_and_print(m, *mesh_options);
   });
 }
 

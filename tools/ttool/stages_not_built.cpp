@@ -5,6 +5,5 @@
 namespace ttool::cli {
 
 void register_scale(CLI::App& app) { add_not_built(app, "scale", "Metric scale from the board's markers", 5); }
-void register_mesh(CLI::App& app) { add_not_built(app, "mesh", "Silhouettes and carving to a watertight mesh", 6); }
 
 }  // namespace ttool::cli

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ttool/core/colmap_model.hpp"
+#include "ttool/scale/board_bundle.hpp"
 #include "ttool/scale/scale_estimate.hpp"
 #include "ttool/scan/board_check.hpp"
 #include "ttool/scan/image_set.hpp"
@@ -27,6 +28,9 @@ struct ScanOptions {
   ImageCheckOptions image_checks;
   BoardCheckOptions board_check;
   scale::ScaleOptions scale;
+  // Refine the metric cameras against the board held at its printed geometry (board_bundle.hpp);
+  // empty to keep SfM's cameras as the similarity moved them.
+  std::optional<scale::BoardBundleOptions> board_bundle = scale::BoardBundleOptions{};
   double tool_length_mm = 250.0;                // the length whose implied error is reported
   int min_registered = 3;                       // fewer registered photos is fatal
   double min_registered_fraction = 0.5;         // and so is registering less than this fraction
@@ -36,6 +40,8 @@ struct ScanResult {
   nlohmann::json report;                        // what scan.json holds
   SparseModel model;                            // as written to WORKDIR/sparse
   std::optional<scale::ScaleEstimate> scale;    // empty without a board
+  std::optional<scale::BoardBundleReport> bundle;
+  std::optional<scale::ScaleEstimate> after_bundle;  // the board fit on the refined cameras
   std::vector<std::string> warnings;
 };
 
