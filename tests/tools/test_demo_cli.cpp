@@ -19,11 +19,15 @@ TEST(Demo, RunsEveryBuiltStageAndWritesWhatItAnnounces) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("demo finished"), std::string::npos) << r.output;
 
-  // The 11 tools of the TTool paper, each with its preview.
+  // The 11 tools of the TTool paper, each with its preview and its tracker model (2,562 views of
+  // 200 points: docs/formats/tracker-model.md gives the size).
   const auto library = ttool::ToolLibrary::open(out / "library");
   ASSERT_EQ(library.ids().size(), 11u);
   for (const auto& id : library.ids()) {
     EXPECT_GT(fs::file_size(out / "previews" / (id + ".png")), 10000u) << id;
+    const fs::path tracker_model = out / "library" / id / "tracker_model.bin";
+    ASSERT_TRUE(fs::exists(tracker_model)) << id;
+    EXPECT_EQ(fs::file_size(tracker_model), 140u + 2562u * (16u + 200u * 48u)) << id;
   }
   EXPECT_TRUE(fs::exists(out / "ttool" / "config.yml"));
   // A board a user can print: the PDF and the board.yaml the scan stage reads.

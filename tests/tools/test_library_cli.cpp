@@ -23,7 +23,7 @@ TEST(LibraryCli, ValidateAcceptsAFreshToolAndRejectsATamperedModel) {
   const auto dir = ttool::test::scratch_dir("lib");
   const std::string lib = (dir / "library").string();
   auto r = run_command(ttool_cmd("library add-parametric twist_drill_bit_32_165 --toolset " + recipe() +
-                                 " --triangles 8000 --library " + lib));
+                                 " --triangles 8000 --no-tracker-model --library " + lib));
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
   r = run_command(ttool_cmd("library validate --library " + lib));

@@ -31,7 +31,7 @@ const fs::path& catalogue_library() {
     // Named after the first test that asks (ctest runs tests in parallel processes).
     const fs::path dir = ttool::test::scratch_dir("catalogue");
     const auto r = run_command(std::string(TTOOL_EXE) + " library add-toolset " +
-                               quote(kSource / "recipes" / "toolsets" / "ttool-paper.yaml") + " --library " + quote(dir / "lib") + " 2>&1");
+                               quote(kSource / "recipes" / "toolsets" / "ttool-paper.yaml") + " --no-tracker-model --library " + quote(dir / "lib") + " 2>&1");
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return dir / "lib";
   }();

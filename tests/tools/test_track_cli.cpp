@@ -55,7 +55,7 @@ class TrackCli : public ::testing::Test {
     dir_ = new fs::path(ttool::test::scratch_dir("track_cli." + std::to_string(::getpid())));
     const std::string recipe = (ttool::test::source_dir() / "recipes/toolsets/ttool-paper.yaml").string();
     const auto r = run_command(ttool_cmd("library add-parametric twist_drill_bit_32_165 --toolset " + recipe +
-                                         " --triangles 8000 --library " + lib()));
+                                         " --triangles 8000 --no-tracker-model --library " + lib()));
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   static void TearDownTestSuite() {
@@ -149,11 +149,35 @@ TEST_F(TrackCli, WrongToolCameraOrMissingModelGiveOneClearSentence) {
 
   // A tool without a tracker model says how to make one.
   const std::string recipe = (ttool::test::source_dir() / "recipes/toolsets/ttool-paper.yaml").string();
-  r = run_command(ttool_cmd("library add-parametric spade_drill_bit_25_150 --toolset " + recipe + " --triangles 4000 --library " + lib()));
+  r = run_command(ttool_cmd("library add-parametric spade_drill_bit_25_150 --toolset " + recipe + " --triangles 4000 --no-tracker-model --library " + lib()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = run_command(ttool_cmd("track --library " + lib() + " --tool spade_drill_bit_25_150 --camera " + (*dir_ / "camera_ok.yml").string() + common));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("prepare-tracker"), std::string::npos) << r.output;
+}
+
+TEST_F(TrackCli, AddParametricBuildsTheTrackerModelUnlessToldNot) {
+  const std::string recipe = (ttool::test::source_dir() / "recipes/toolsets/ttool-paper.yaml").string();
+  const auto r = run_command(ttool_cmd("library add-parametric brad_point_drill_bit_20_150 --toolset " + recipe +
+                                       " --triangles 4000 --tracker-image-size 300 --library " + lib()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("tracker model of brad_point_drill_bit_20_150: 2562 views x 200 points at 300 px"), std::string::npos)
+      << r.output;
+  // docs/formats/tracker-model.md: a 140-byte header, then per view 16 bytes and 48 per point.
+  const fs::path model = *dir_ / "library" / "brad_point_drill_bit_20_150" / "tracker_model.bin";
+  ASSERT_TRUE(fs::exists(model));
+  EXPECT_EQ(fs::file_size(model), 140u + 2562u * (16u + 200u * 48u));
+  // `ttool track` runs on it as it is.
+  write_camera(*dir_ / "camera_auto.yml");
+  std::ofstream(*dir_ / "init_auto.json") << R"({"cam_R_m2c": [1, 0, 0, 0, 0, -1, 0, 1, 0], "cam_t_m2c": [0, 60, 80]})";
+  const fs::path frames = *dir_ / "frames_auto";
+  fs::create_directories(frames);
+  write_frame(frames / "a.ppm", 0);
+  const auto t = run_command(ttool_cmd("track --library " + lib() + " --tool brad_point_drill_bit_20_150 --camera " +
+                                       (*dir_ / "camera_auto.yml").string() + " --input " + frames.string() + " --init " +
+                                       (*dir_ / "init_auto.json").string() + " --out " + (*dir_ / "auto.jsonl").string()));
+  EXPECT_EQ(t.exit_code, 0) << t.output;
+  EXPECT_NE(slurp(*dir_ / "auto.jsonl").find("\"frame\":0"), std::string::npos);
 }
 
 }  // namespace

@@ -73,8 +73,8 @@ void register_demo(CLI::App& app) {
   demo->add_option("--out", o->out, "Folder for everything the demo writes")->capture_default_str();
   demo->add_option("--toolset", o->toolset, "Toolset recipe to build the library from")->capture_default_str();
   demo->footer(
-      "Stages run so far: parametric catalogue -> library -> validation -> previews -> TTool export -> board -> rendered training images.\n"
-      "Scanning and tracking join the demo as they are built.");
+      "Stages run so far: parametric catalogue -> library with tracker models -> validation -> previews -> TTool export -> board -> rendered training images.\n"
+      "Scanning joins the demo as it is built.");
   on_run(demo, [o] {
     const auto start = std::chrono::steady_clock::now();
     const std::string exe = self_executable();
@@ -82,8 +82,10 @@ void register_demo(CLI::App& app) {
     const std::string library = (out / "library").string();
     fs::create_directories(out / "previews");
 
-    // Stage 1: the parametric catalogue, generated and QA-checked into a library.
-    run_step(exe, {"library", "add-toolset", o->toolset, "--library", library, "--overwrite"});
+    // Stage 1: the parametric catalogue, generated and QA-checked into a library, with each tool's
+    // tracker model. 300-px views take about half the time of the default 600 px (contours within
+    // 0.13 mm instead of 0.06 mm, docs/tracker.md), which keeps the demo near a minute.
+    run_step(exe, {"library", "add-toolset", o->toolset, "--library", library, "--overwrite", "--tracker-image-size", "300"});
     run_step(exe, {"library", "list", "--library", library});
     run_step(exe, {"library", "validate", "--library", library});
     for (const std::string& id : ToolLibrary::open(library).ids()) {
@@ -100,7 +102,7 @@ void register_demo(CLI::App& app) {
 
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::printf(
-        "\ndemo finished in %.1f s. Look at:\n  %s/library/        the tool library (library.json, <id>/model.obj, tool.json)\n"
+        "\ndemo finished in %.1f s. Look at:\n  %s/library/        the tool library (library.json, <id>/model.obj, tool.json, tracker_model.bin)\n"
         "  %s/previews/*.png  a picture of every tool\n  %s/ttool/config.yml the library as TTool's config\n"
         "  %s/board/          a printable ChArUco board (board.pdf at 100 %%) and its board.yaml\n"
         "  %s/render/classifier/mosaic.jpg  rendered training images (BOP, ImageFolder, COCO beside it)\n",

@@ -9,6 +9,8 @@
 #include <exception>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "ttool/core/error.hpp"
@@ -18,6 +20,7 @@
 #include "ttool/mesh/mesh_qa.hpp"
 #include "ttool/mesh/parametric/parametric_tool.hpp"
 #include "ttool/mesh/preview.hpp"
+#include "ttool/track/library_tracker_model.hpp"
 
 namespace ttool::cli {
 
@@ -61,6 +64,32 @@ std::string summary(const ToolEntry& entry) {
                      entry.qa.volume_mm3, size.x(), size.y(), size.z());
 }
 
+// The tracker's sparse viewpoint model, built right after a tool is added so that `ttool track`
+// works on it at once (docs/tracker.md); `--no-tracker-model` skips it (prepare-tracker later).
+struct TrackerModelStep {
+  bool skip = false;
+  track::ViewpointModelOptions options;
+};
+
+void add_tracker_model_options(CLI::App* command, TrackerModelStep& step) {
+  command->add_flag("--no-tracker-model", step.skip,
+                    "Do not build the tracker model (run `ttool library prepare-tracker ID` before `ttool track`)");
+  command->add_option("--tracker-image-size", step.options.image_size,
+                      "Silhouette size of the tracker model's views, pixels (300: half the time, coarser contours)")
+      ->capture_default_str()
+      ->check(CLI::Range(64, 8192));
+}
+
+void prepare_tracker_models(const ToolLibrary& lib, const std::vector<std::string>& ids, const TrackerModelStep& step) {
+  if (step.skip) return;
+  for (const std::string& id : ids) {
+    const auto start = Clock::now();
+    const track::ViewpointModel model = track::prepare_tracker_model(lib, id, step.options);
+    std::printf("tracker model of %s: %zu views x %d points at %d px in %.2f s\n", id.c_str(), model.views.size(),
+                model.points_per_view, model.image_size, seconds_since(start));
+  }
+}
+
 std::size_t checked_budget(long long triangles) {
   if (triangles < 100) {
     throw Error(fmt::format("--triangles {} is too small; give at least 100 (the default is {}).", triangles,
@@ -79,6 +108,7 @@ void register_add_parametric(CLI::App& library) {
     std::vector<std::string> params;
     long long triangles = static_cast<long long>(mesh::GenerationOptions{}.triangle_budget);
     bool overwrite = false;
+    TrackerModelStep tracker;
   };
   auto o = std::make_shared<Options>();
   command->add_option("id", o->id, "Tool id <typology>_<sizes in mm>, e.g. auger_drill_bit_20_235")->required();
@@ -91,6 +121,7 @@ void register_add_parametric(CLI::App& library) {
       ->take_all();
   command->add_option("--triangles", o->triangles, "Upper bound on the model's triangle count")->capture_default_str();
   command->add_flag("--overwrite", o->overwrite, "Replace the tool when the library already has it");
+  add_tracker_model_options(command, o->tracker);
   command->footer(
       "Examples:\n"
       "  ttool library add-parametric auger_drill_bit_20_235 --toolset recipes/toolsets/ttool-paper.yaml --library lib\n"
@@ -114,6 +145,7 @@ void register_add_parametric(CLI::App& library) {
     ToolLibrary lib = ToolLibrary::create_or_open(o->library);
     const ToolEntry stored = lib.add(generated.entry, generated.mesh, o->overwrite);
     std::printf("added %s (%.2f s) to %s\n", summary(stored).c_str(), seconds_since(start), o->library.c_str());
+    prepare_tracker_models(lib, {stored.id}, o->tracker);
     return 0;
   });
 }
@@ -126,12 +158,14 @@ void register_add_toolset(CLI::App& library) {
     std::string library;
     long long triangles = static_cast<long long>(mesh::GenerationOptions{}.triangle_budget);
     bool overwrite = false;
+    TrackerModelStep tracker;
   };
   auto o = std::make_shared<Options>();
   command->add_option("toolset", o->toolset, "Toolset recipe, e.g. recipes/toolsets/ttool-paper.yaml")->required();
   command->add_option("--library", o->library, "Library folder (created when missing)")->required();
   command->add_option("--triangles", o->triangles, "Upper bound on each model's triangle count")->capture_default_str();
   command->add_flag("--overwrite", o->overwrite, "Replace tools the library already has");
+  add_tracker_model_options(command, o->tracker);
   on_run(command, [o] {
     const mesh::Toolset toolset = mesh::read_toolset(o->toolset);
     const std::vector<mesh::ParametricTool> tools = mesh::resolve_toolset(toolset);
@@ -169,10 +203,14 @@ void register_add_toolset(CLI::App& library) {
       if (failure) std::rethrow_exception(failure);
     }
     const double generation_seconds = seconds_since(start);
+    std::vector<std::string> ids;
     for (auto& g : generated) {
       const ToolEntry stored = lib.add(g->entry, g->mesh, o->overwrite);
       std::printf("added %s\n", summary(stored).c_str());
+      ids.push_back(stored.id);
     }
+    // Each model is built in parallel over its views, so the tools go one after another.
+    prepare_tracker_models(lib, ids, o->tracker);
     std::printf("%zu tools of %s generated and QA-checked in %.2f s, written to %s in %.2f s total\n", tools.size(),
                 o->toolset.c_str(), generation_seconds, o->library.c_str(), seconds_since(start));
     return 0;

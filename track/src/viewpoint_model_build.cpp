@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
@@ -40,48 +41,79 @@ ViewFrame view_frame(const Eigen::Vector3d& direction, const Eigen::Vector3d& ce
   return frame;
 }
 
+int round_to_int(double v) { return static_cast<int>(std::floor(v + 0.5)); }
+
+// The view's silhouette: the whole image, of which only the rasterised window can hold the tool.
 class Silhouette {
  public:
-  Silhouette(std::vector<float> depth, int size) : depth_(std::move(depth)), size_(size) {}
+  Silhouette(DepthWindow window, int size) : w_(std::move(window)), size_(size) {}
   bool inside(int x, int y) const { return x >= 0 && y >= 0 && x < size_ && y < size_; }
-  bool foreground(int x, int y) const { return inside(x, y) && std::isfinite(at(x, y)); }
-  float at(int x, int y) const { return depth_[static_cast<std::size_t>(y) * size_ + x]; }
-  cv::Mat mask() const {
-    cv::Mat m(size_, size_, CV_8U);
-    for (int y = 0; y < size_; ++y)
-      for (int x = 0; x < size_; ++x) m.at<std::uint8_t>(y, x) = foreground(x, y) ? 255 : 0;
+  bool foreground(int x, int y) const {
+    const int wx = x - w_.x0, wy = y - w_.y0;
+    return wx >= 0 && wy >= 0 && wx < w_.width && wy < w_.height && std::isfinite(window_at(wx, wy));
+  }
+  float at(int x, int y) const { return window_at(x - w_.x0, y - w_.y0); }
+  // The window's mask; contours traced in it are offset by origin() into view pixels.
+  cv::Mat window_mask() const {
+    cv::Mat m(w_.height, w_.width, CV_8U);
+    for (int y = 0; y < w_.height; ++y) {
+      auto* row = m.ptr<std::uint8_t>(y);
+      const float* depth = w_.depth.data() + static_cast<std::size_t>(y) * w_.width;
+      for (int x = 0; x < w_.width; ++x) row[x] = std::isfinite(depth[x]) ? 255 : 0;
+    }
     return m;
   }
+  cv::Point origin() const { return {w_.x0, w_.y0}; }
+  bool empty() const { return w_.width == 0 || w_.height == 0; }
 
   // Pixels walked from `p` along `direction` while the silhouette keeps `want_foreground`.
   int run_length(const Eigen::Vector2d& p, const Eigen::Vector2d& direction, bool want_foreground) const {
     for (int step = 1; step <= kMaxWalkPixels; ++step) {
       const Eigen::Vector2d q = p + step * direction;
-      const int x = static_cast<int>(std::lround(q.x())), y = static_cast<int>(std::lround(q.y()));
+      const int x = round_to_int(q.x()), y = round_to_int(q.y());
       if (!inside(x, y)) return want_foreground ? step - 1 : kMaxWalkPixels;  // open background
+      // Past the window only background remains, up to the image border and beyond.
+      if (!want_foreground && !in_window(x, y) && leaving_window(x, y, direction)) return kMaxWalkPixels;
       if (foreground(x, y) != want_foreground) return step - 1;
     }
     return kMaxWalkPixels;
   }
 
-  // Nearest surface depth over the pixels 0..steps along `direction` from `p`.
-  float nearest_depth(const Eigen::Vector2d& p, const Eigen::Vector2d& direction, int steps) const {
+  // The nearest surface depth over the pixels 0..s along `direction` from `p`, for each s of
+  // `ends` (ascending), in one walk.
+  template <std::size_t N>
+  std::array<float, N> nearest_depths(const Eigen::Vector2d& p, const Eigen::Vector2d& direction,
+                                      const std::array<int, N>& ends) const {
+    std::array<float, N> out{};
     float nearest = std::numeric_limits<float>::infinity();
-    for (int step = 0; step <= steps; ++step) {
-      const Eigen::Vector2d q = p + step * direction;
-      const int x = static_cast<int>(std::lround(q.x())), y = static_cast<int>(std::lround(q.y()));
-      if (foreground(x, y)) nearest = std::min(nearest, at(x, y));
+    int step = 0;
+    for (std::size_t k = 0; k < N; ++k) {
+      for (; step <= ends[k]; ++step) {
+        const Eigen::Vector2d q = p + step * direction;
+        const int x = round_to_int(q.x()), y = round_to_int(q.y());
+        if (foreground(x, y)) nearest = std::min(nearest, at(x, y));
+      }
+      out[k] = nearest;
     }
-    return nearest;
+    return out;
   }
 
  private:
-  std::vector<float> depth_;
+  bool in_window(int x, int y) const {
+    return x >= w_.x0 && y >= w_.y0 && x < w_.x0 + w_.width && y < w_.y0 + w_.height;
+  }
+  // Outside the window and heading away from it on an axis it lies beyond.
+  bool leaving_window(int x, int y, const Eigen::Vector2d& d) const {
+    return (x < w_.x0 && d.x() <= 0.0) || (x >= w_.x0 + w_.width && d.x() >= 0.0) || (y < w_.y0 && d.y() <= 0.0) ||
+           (y >= w_.y0 + w_.height && d.y() >= 0.0);
+  }
+  float window_at(int wx, int wy) const { return w_.depth[static_cast<std::size_t>(wy) * w_.width + wx]; }
+  DepthWindow w_;
   int size_;
 };
 
-View build_view(const TriangleMesh& mesh, const Eigen::Vector3d& direction, const ViewpointModel& model,
-                const ViewpointModelOptions& options) {
+View build_view(const TriangleMesh& mesh, const FacePlanes& planes, FaceCulling culling, const Eigen::Vector3d& direction,
+                const ViewpointModel& model, const ViewpointModelOptions& options) {
   const ViewFrame frame = view_frame(direction, model.centre_mm, model.sphere_radius_mm);
   std::vector<Eigen::Vector3d> vertices(mesh.vertices.size());
   const Eigen::Matrix3d camera_from_model = frame.model_from_camera.transpose();
@@ -93,37 +125,36 @@ View build_view(const TriangleMesh& mesh, const Eigen::Vector3d& direction, cons
   // The bounding sphere's tangent cone fills the image with a 4 % margin.
   const double half_angle = std::asin(std::min(0.999, model.bounding_radius_mm / model.sphere_radius_mm));
   pinhole.focal = 0.48 * options.image_size / std::tan(half_angle);
-  const Silhouette silhouette(rasterise_depth(vertices, mesh.faces, pinhole), options.image_size);
-
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(silhouette.mask(), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
-  // Arc length along all contours, one after another, so points spread evenly over all of them.
-  std::vector<double> arc_start;
-  double total = 0.0;
-  for (const auto& contour : contours) {
-    arc_start.push_back(total);
-    for (std::size_t i = 0; i < contour.size(); ++i) {
-      const cv::Point d = contour[(i + 1) % contour.size()] - contour[i];
-      total += std::hypot(d.x, d.y);
-    }
-  }
+  const std::vector<std::uint8_t> draw = faces_to_draw(planes, culling, frame.camera_position);
+  const Silhouette silhouette(rasterise_depth(vertices, mesh.faces, pinhole, &draw), options.image_size);
 
   View view;
   view.direction = direction.cast<float>();
+  if (silhouette.empty()) return view;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(silhouette.window_mask(), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE, silhouette.origin());
+  // Arc length along all contours, one after another, so points spread evenly over all of them:
+  // arc[c][i] is where point i of contour c starts.
+  std::vector<std::vector<double>> arc(contours.size());
+  double total = 0.0;
+  for (std::size_t c = 0; c < contours.size(); ++c) {
+    const auto& contour = contours[c];
+    arc[c].resize(contour.size());
+    for (std::size_t i = 0; i < contour.size(); ++i) {
+      arc[c][i] = total;
+      const cv::Point d = contour[(i + 1) % contour.size()] - contour[i];
+      total += std::sqrt(static_cast<double>(d.x * d.x + d.y * d.y));
+    }
+  }
   if (total <= 0.0) return view;  // the model is not seen from here (cannot happen for a closed mesh)
   view.points.reserve(static_cast<std::size_t>(options.points_per_view));
+  std::size_t c = 0;
   for (int k = 0; k < options.points_per_view; ++k) {
     const double s = (k + 0.5) * total / options.points_per_view;
-    std::size_t c = std::upper_bound(arc_start.begin(), arc_start.end(), s) - arc_start.begin() - 1;
+    // s grows with k, so the contour holding it only moves forwards.
+    while (c + 1 < contours.size() && arc[c + 1].front() <= s) ++c;
     const auto& contour = contours[c];
-    double walked = arc_start[c];
-    std::size_t i = 0;
-    for (; i + 1 < contour.size(); ++i) {
-      const cv::Point d = contour[i + 1] - contour[i];
-      const double step = std::hypot(d.x, d.y);
-      if (walked + step > s) break;
-      walked += step;
-    }
+    const std::size_t i = static_cast<std::size_t>(std::upper_bound(arc[c].begin(), arc[c].end(), s) - arc[c].begin()) - 1;
     const auto n = static_cast<long>(contour.size());
     const cv::Point ahead = contour[static_cast<std::size_t>((static_cast<long>(i) + kTangentHalfSpan) % n)];
     const cv::Point behind = contour[static_cast<std::size_t>(((static_cast<long>(i) - kTangentHalfSpan) % n + n) % n)];
@@ -133,7 +164,12 @@ View build_view(const TriangleMesh& mesh, const Eigen::Vector3d& direction, cons
     Eigen::Vector2d normal(tangent.y(), -tangent.x());
     const Eigen::Vector2d pixel(contour[i].x, contour[i].y);
     // Outwards is where the silhouette ends sooner.
-    if (silhouette.run_length(pixel, normal, true) > silhouette.run_length(pixel, -normal, true)) normal = -normal;
+    int inwards = silhouette.run_length(pixel, -normal, true);
+    const int along = silhouette.run_length(pixel, normal, true);
+    if (along > inwards) {
+      normal = -normal;
+      inwards = along;
+    }
 
     const float z = silhouette.at(contour[i].x, contour[i].y);
     // The contour runs between the boundary pixel and its background neighbour.
@@ -147,12 +183,13 @@ View build_view(const TriangleMesh& mesh, const Eigen::Vector3d& direction, cons
     ContourPoint point;
     point.position = (frame.camera_position + frame.model_from_camera * p_cam).cast<float>();
     point.normal = (frame.model_from_camera * n_cam).cast<float>();
-    point.foreground_distance = static_cast<float>((silhouette.run_length(pixel, -normal, true) + 1) * mm_per_pixel);
+    point.foreground_distance = static_cast<float>((inwards + 1) * mm_per_pixel);
     point.background_distance = static_cast<float>(silhouette.run_length(pixel, normal, false) * mm_per_pixel);
-    for (int j = 0; j < kDepthOffsetCount; ++j) {
-      const int steps = static_cast<int>(std::lround((j + 1) * options.depth_offset_stride_mm / mm_per_pixel));
-      point.depth_offsets[static_cast<std::size_t>(j)] = std::max(0.0f, z - silhouette.nearest_depth(pixel, -normal, steps));
-    }
+    std::array<int, kDepthOffsetCount> ends{};
+    for (int j = 0; j < kDepthOffsetCount; ++j)
+      ends[static_cast<std::size_t>(j)] = static_cast<int>(std::lround((j + 1) * options.depth_offset_stride_mm / mm_per_pixel));
+    const auto nearest = silhouette.nearest_depths(pixel, -normal, ends);
+    for (std::size_t j = 0; j < ends.size(); ++j) point.depth_offsets[j] = std::max(0.0f, z - nearest[j]);
     view.points.push_back(point);
   }
   return view;
@@ -190,10 +227,12 @@ ViewpointModel build_viewpoint_model(const TriangleMesh& mesh, const ViewpointMo
   model.image_size = options.image_size;
   model.points_per_view = options.points_per_view;
 
+  const FaceCulling culling = culling_for(mesh);
+  const FacePlanes planes = face_planes(mesh);
   const std::vector<Eigen::Vector3d> directions = geodesic_sphere(options.sphere_subdivisions);
   model.views.resize(directions.size());
   tbb::parallel_for(std::size_t{0}, directions.size(),
-                    [&](std::size_t i) { model.views[i] = build_view(mesh, directions[i], model, options); });
+                    [&](std::size_t i) { model.views[i] = build_view(mesh, planes, culling, directions[i], model, options); });
   return model;
 }
 

@@ -1,0 +1,10 @@
+# Tracker benchmark (issue 7): a program, not a test. It renders `sequence` sets with the `ttool`
+# executable into a cache, tracks them on one thread and compares with TTool's published figures
+# (docs/benchmarks.md, "Tracker").
+file(GLOB track_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(ttool_track_bench ${track_bench_sources})
+target_link_libraries(ttool_track_bench PRIVATE ttool::track ttool::core CLI11::CLI11 nlohmann_json::nlohmann_json
+  opencv_imgcodecs TBB::tbb)
+target_compile_definitions(ttool_track_bench PRIVATE
+  TTOOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" TTOOL_BENCH_CACHE="${CMAKE_BINARY_DIR}/bench-cache/track" TTOOL_EXE="$<TARGET_FILE:ttool>")
+add_dependencies(ttool_track_bench ttool)
