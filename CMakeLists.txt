@@ -41,3 +41,17 @@ if(TTOOL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Install and export (issue 7): an AR application embeds the tracker with
+#   find_package(ttool REQUIRED)  +  target_link_libraries(app PRIVATE ttool::track)
+# (examples/embed_tracker/, test EmbedPackage.*).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+ttool_install_modules(core render track)
+install(TARGETS ttool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT ttoolTargets NAMESPACE ttool:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ttool)
+configure_package_config_file(cmake/ttoolConfig.cmake.in ${CMAKE_BINARY_DIR}/generated/ttoolConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ttool)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/generated/ttoolConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/generated/ttoolConfig.cmake ${CMAKE_BINARY_DIR}/generated/ttoolConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ttool)

@@ -21,3 +21,21 @@ function(ttool_add_module name)
   endif()
   add_library(ttool::${name} ALIAS ${target})
 endfunction()
+
+# ttool_install_modules(<module>...)
+# Installs the modules' static libraries, their public headers (include/ttool/<module>/) and the
+# generated ttool/version.hpp, and exports them as ttool::<module> in ttoolTargets.cmake, so that
+# an application does find_package(ttool) and links ttool::track (cmake/ttoolConfig.cmake.in).
+function(ttool_install_modules)
+  include(GNUInstallDirs)
+  foreach(name ${ARGN})
+    set(target ttool_${name})
+    set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+    install(TARGETS ${target} EXPORT ttoolTargets
+      ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+      INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    install(DIRECTORY ${CMAKE_SOURCE_DIR}/${name}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endforeach()
+  install(FILES ${CMAKE_BINARY_DIR}/generated/ttool/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ttool)
+endfunction()
