@@ -15,20 +15,6 @@ float power_heuristic(float pdf_a, float pdf_b) {
   return a + b > 0.0f ? a / (a + b) : 0.0f;
 }
 
-void fill_ray(RTCRay& r, const Ray& ray) {
-  r.org_x = ray.origin.x();
-  r.org_y = ray.origin.y();
-  r.org_z = ray.origin.z();
-  r.dir_x = ray.direction.x();
-  r.dir_y = ray.direction.y();
-  r.dir_z = ray.direction.z();
-  r.tnear = ray.t_near;
-  r.tfar = ray.t_far;
-  r.time = 0.0f;
-  r.mask = 0xFFFFFFFFu;
-  r.id = 0;
-  r.flags = 0;
-}
 
 template <int N, typename RayHitN>
 void intersect_n(RTCScene scene, const Ray* rays, Hit* hits, int count,
@@ -72,6 +58,21 @@ void intersect_n(RTCScene scene, const Ray* rays, Hit* hits, int count,
 }
 
 }  // namespace
+
+void fill_ray(RTCRay& r, const Ray& ray) {
+  r.org_x = ray.origin.x();
+  r.org_y = ray.origin.y();
+  r.org_z = ray.origin.z();
+  r.dir_x = ray.direction.x();
+  r.dir_y = ray.direction.y();
+  r.dir_z = ray.direction.z();
+  r.tnear = ray.t_near;
+  r.tfar = ray.t_far;
+  r.time = 0.0f;
+  r.mask = 0xFFFFFFFFu;
+  r.id = 0;
+  r.flags = 0;
+}
 
 Hit PathTracer::intersect(RTCScene scene, const Ray& ray) {
   RTCRayHit rayhit;

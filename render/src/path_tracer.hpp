@@ -63,4 +63,8 @@ class PathTracer {
   RayObserver* observer_;
 };
 
+// Our ray as an Embree ray (all mask bits, no motion blur); the benchmarks use it too, so they
+// trace exactly the rays the renderer does.
+void fill_ray(RTCRay& r, const Ray& ray);
+
 }  // namespace ttool::render

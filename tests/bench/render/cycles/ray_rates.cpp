@@ -40,24 +40,9 @@ double seconds_of(F&& work) {
   return cpu_now() - start;
 }
 
-void fill(RTCRay& r, const Ray& ray) {
-  r.org_x = ray.origin.x();
-  r.org_y = ray.origin.y();
-  r.org_z = ray.origin.z();
-  r.dir_x = ray.direction.x();
-  r.dir_y = ray.direction.y();
-  r.dir_z = ray.direction.z();
-  r.tnear = ray.t_near;
-  r.tfar = ray.t_far;
-  r.time = 0.0f;
-  r.mask = 0xFFFFFFFFu;
-  r.id = 0;
-  r.flags = 0;
-}
-
 bool occluded1(RTCScene scene, const Ray& ray) {
   RTCRay r;
-  fill(r, ray);
+  render::fill_ray(r, ray);
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   rtcOccluded1(scene, &context, &r);
