@@ -35,7 +35,7 @@ std::vector<MarkerDetection> detect_apriltags(const cv::Mat& image, const AprilT
   detector->quad_decimate = std::max(1.0f, options.quad_decimate);
   detector->quad_sigma = options.quad_sigma;
   detector->nthreads = std::max(1, options.threads);
-  detector->refine_edges = true;
+  detector->refine_edges = options.refine_edges;
   image_u8_t view{grey.cols, grey.rows, static_cast<int32_t>(grey.step[0]), const_cast<uint8_t*>(grey.ptr<uint8_t>())};
   std::unique_ptr<zarray_t, DetectionsDeleter> detections{apriltag_detector_detect(detector.get(), &view)};
   std::vector<MarkerDetection> markers;

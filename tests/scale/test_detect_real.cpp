@@ -158,7 +158,8 @@ TEST(DetectReal, AprilTagCornersMatchTheExpectedDetections) {
       for (const MarkerDetection& d : detections) {
         if (d.id != t.id) continue;
         double err = 0.0;
-        // Ours are TL, TR, BR, BL in ttool pixels; AprilTag's BL, BR, TR, TL half a pixel on.
+        // Ours are TL, TR, BR, BL in ttool pixels; AprilTag's BL, BR, TR, TL half a pixel on. The
+        // expected values come from AprilTag's reference configuration, which is ttool's default.
         for (int k = 0; k < 4; ++k) {
           err = std::max(err, (d.corners[3 - k] + Eigen::Vector2d(0.5, 0.5) - t.p[k]).norm());
         }
@@ -179,9 +180,8 @@ TEST(DetectReal, AprilTagCornersMatchTheExpectedDetections) {
     std::printf("[ measured ] %s: %d of %zu expected tags found; max corner error %.3f px (%.3f px on tags at least 10 "
                 "px high)\n",
                 entry.path().filename().c_str(), found, expected.size(), worst, worst_well_posed);
-    EXPECT_GE(found, static_cast<int>(0.9 * static_cast<double>(expected.size()))) << entry.path();
-    EXPECT_LE(worst_well_posed, 1.0) << entry.path();
-    EXPECT_LE(worst, 2.5) << entry.path();
+    EXPECT_EQ(found, static_cast<int>(expected.size())) << entry.path();
+    EXPECT_LE(worst, 1.0) << entry.path();
   }
   EXPECT_EQ(photos, 3);
 }

@@ -35,6 +35,12 @@ struct AprilTagOptions {
   float quad_sigma = 0.0f;
   int threads = 1;
   int max_hamming = 2;  // bits corrected (AprilTag's default); boards keep only their ids, once each
+  // AprilTag's edge refinement: off, as in AprilTag's reference test. On real photos
+  // (shared/data/markers/apriltag) it loses 1 of 47 tags and moves corners by up to 0.8 px
+  // (2.3 px on an oblique tag) with no net shrink or growth; on rendered oblique tags it gains
+  // 0.04 px mean (0.062 vs 0.103 px), on large sharp tags it halves the worst corner (0.29 vs
+  // 0.68 px). Finding every tag on real photos matters more to a scan than those gains.
+  bool refine_edges = false;
 };
 // tag36h11 tags through the AprilTag C library. AprilTag puts the top-left pixel's centre at
 // (0.5, 0.5); the corners returned here are shifted by -0.5 into ttool's convention. Sorted by id,
