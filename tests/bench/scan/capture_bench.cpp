@@ -130,7 +130,8 @@ int main(int argc, char** argv) {
     const fs::path lib = work / "truth_library";
     for (const auto& id : s.tools) {
       if (fs::exists(lib / id / "tool.json")) continue;
-      run_or_throw(fmt::format("'{}' library add-parametric {} --library '{}' --no-tracker-model", ttool_exe, id,
+      run_or_throw(fmt::format("'{}' library add-parametric {} --toolset '{}' --library '{}' --no-tracker-model",
+                               ttool_exe, id, (fs::path(TTOOL_SOURCE_DIR) / "recipes/toolsets/ttool-paper.yaml").string(),
                                lib.string()),
                    work / "logs" / ("add_" + id + ".log"));
     }
