@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ttool/core/error.hpp"
+#include "ttool/core/image_sampling.hpp"
 #include "ttool/mesh/silhouette.hpp"
 
 namespace ttool::mesh {
@@ -42,21 +43,6 @@ std::vector<RasterLevel> raster_pyramid(const BoardAppearance& board) {
     ppm *= 0.5;
   }
   return levels;
-}
-
-float bilinear(const cv::Mat& image, double x, double y) {
-  // Outside the raster is the table, not paper: callers only sample on the page.
-  x = std::clamp(x, 0.0, image.cols - 1.0);
-  y = std::clamp(y, 0.0, image.rows - 1.0);
-  const int x0 = std::min(static_cast<int>(x), image.cols - 2 < 0 ? 0 : image.cols - 2);
-  const int y0 = std::min(static_cast<int>(y), image.rows - 2 < 0 ? 0 : image.rows - 2);
-  const int x1 = std::min(x0 + 1, image.cols - 1);
-  const int y1 = std::min(y0 + 1, image.rows - 1);
-  const double fx = x - x0;
-  const double fy = y - y0;
-  const float* r0 = image.ptr<float>(y0);
-  const float* r1 = image.ptr<float>(y1);
-  return static_cast<float>((1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x1]));
 }
 
 bool finite(const cv::Vec2f& p) { return std::isfinite(p[0]) && std::isfinite(p[1]); }
@@ -103,7 +89,7 @@ ExpectedBoard expected_board(const BoardAppearance& board, const PixelRays& rays
           // Raster pixel centres: full-resolution coordinate c maps to (c + 0.5) * scale - 0.5.
           const double x = (board.origin_px.x() + q[0] * board.pixels_per_mm + 0.5) * scale - 0.5;
           const double y = (board.origin_px.y() + q[1] * board.pixels_per_mm + 0.5) * scale - 0.5;
-          sum += bilinear(raster.luminance, x, y);
+          sum += static_cast<float>(sample_bilinear(raster.luminance, x, y));
         }
       }
       out[u] = static_cast<float>(sum * 0.25);

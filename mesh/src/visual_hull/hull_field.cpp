@@ -6,6 +6,8 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
+#include "ttool/core/image_sampling.hpp"
+
 namespace ttool::mesh::hull_detail {
 
 namespace {
@@ -33,20 +35,6 @@ cv::Mat signed_distance_image(const cv::Mat& mask) {
   // line (a quarter of the error on straight edges, measured) at the price of rounding corners.
   cv::GaussianBlur(sdf, sdf, cv::Size(5, 5), kEdgeBlurPx, kEdgeBlurPx, cv::BORDER_REPLICATE);
   return sdf;
-}
-
-double bilinear(const cv::Mat& image, double u, double v) {
-  const double uc = std::clamp(u, 0.0, static_cast<double>(image.cols - 1));
-  const double vc = std::clamp(v, 0.0, static_cast<double>(image.rows - 1));
-  const int x0 = std::min(static_cast<int>(uc), image.cols - 2 < 0 ? 0 : image.cols - 2);
-  const int y0 = std::min(static_cast<int>(vc), image.rows - 2 < 0 ? 0 : image.rows - 2);
-  const int x1 = std::min(x0 + 1, image.cols - 1);
-  const int y1 = std::min(y0 + 1, image.rows - 1);
-  const double a = uc - x0;
-  const double b = vc - y0;
-  const float* r0 = image.ptr<float>(y0);
-  const float* r1 = image.ptr<float>(y1);
-  return (1 - b) * ((1 - a) * r0[x0] + a * r0[x1]) + b * ((1 - a) * r1[x0] + a * r1[x1]);
 }
 
 }  // namespace
@@ -80,7 +68,7 @@ double HullField::view_value(const View& view, const Eigen::Vector3d& x) const {
   const Eigen::Vector3d p = view.rotation * x + view.translation;
   const auto pixel = view.camera.project(p);
   if (!pixel || !view.camera.contains(*pixel)) return std::numeric_limits<double>::quiet_NaN();
-  return bilinear(view.signed_distance_px, pixel->x(), pixel->y()) * p.z() * view.mm_per_px_at_unit_depth;
+  return sample_bilinear(view.signed_distance_px, pixel->x(), pixel->y()) * p.z() * view.mm_per_px_at_unit_depth;
 }
 
 void HullField::per_view(const Eigen::Vector3d& x, std::vector<double>& values) const {
