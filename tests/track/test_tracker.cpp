@@ -95,6 +95,7 @@ TEST(Tracker, ZeroLinesFreezesWithoutNaN) {
   EXPECT_EQ(r.lines, 0);
   EXPECT_EQ(r.status, TrackStatus::freeze);
   EXPECT_EQ(r.score, 0.0);
+  EXPECT_EQ(r.visible_share, 0.0);
   EXPECT_TRUE(r.pose.matrix().allFinite());
   EXPECT_TRUE(r.pose.isApprox(behind, 0.0));
   // And an all-black frame in front of the tool: lines exist but see no contour.
@@ -102,6 +103,7 @@ TEST(Tracker, ZeroLinesFreezesWithoutNaN) {
   const cv::Mat black(720, 1280, CV_8UC3, cv::Scalar(0, 0, 0));
   const auto d = dark.process(black);
   EXPECT_TRUE(std::isfinite(d.score));
+  EXPECT_TRUE(std::isfinite(d.visible_share));
   EXPECT_TRUE(d.pose.matrix().allFinite());
   EXPECT_NE(d.status, TrackStatus::track);
 }
@@ -152,6 +154,15 @@ TEST(Tracker, RejectsFramesOfTheWrongSizeOrType) {
   track::TrackerConfig bad;
   bad.freeze_below = 0.001;  // below reset_below
   EXPECT_THROW(track::Tracker(test::spade_bit_model(), test::tracking_camera(), test::ground_truth_pose(), bad), Error);
+  // The occlusion settings are checked too.
+  for (int which = 0; which < 4; ++which) {
+    track::TrackerConfig c;
+    if (which == 0) c.line_probability_min = 1.0;
+    if (which == 1) c.tukey_cutoff_sigmas = -1.0;
+    if (which == 2) c.partly_hidden_below = 1.5;
+    if (which == 3) c.axial_hold_weight = -1.0;
+    EXPECT_THROW(track::Tracker(test::spade_bit_model(), test::tracking_camera(), test::ground_truth_pose(), c), Error) << which;
+  }
 }
 
 TEST(Tracker, MillisecondsPerFrameOnOneThread) {

@@ -33,10 +33,6 @@ LineModel::LineModel(const TrackerConfig& config)
       contour_prior_(config.contour_prior) {
   const double half_window = 0.5 * function_length_;
   for (int j = 0; j < function_length_; ++j) window_step_.push_back(smoothed_step(j + 0.5 - half_window));
-  for (int k = 0; k < distribution_length_; ++k) {
-    const double t = k + half_window - 0.5 * segments_;  // candidate contour, segments from the centre
-    for (int i = 0; i < segments_; ++i) line_step_.push_back(smoothed_step(i + 0.5 - 0.5 * segments_ - t));
-  }
 }
 
 double LineModel::smoothed_step(double x) const { return 0.5 - amplitude_ * std::tanh(x / (2.0 * slope_)); }
@@ -71,47 +67,44 @@ bool LineModel::sample(const cv::Mat& bgr, const ColorHistograms& histograms, co
   return on(a) && on(b) && line.inside_px >= 0.5 * line.scale && line.outside_px >= 0.5 * line.scale;
 }
 
-ContourDistribution LineModel::distribution(const std::vector<float>& log_odds, int scale) const {
+LineEvidence LineModel::evaluate(const std::vector<float>& log_odds, int scale) const {
   const std::vector<double> p = tool_probabilities(log_odds);
-  std::vector<double> log_likelihood(static_cast<std::size_t>(distribution_length_), 0.0);
-  const double half_window = 0.5 * function_length_;
+  const auto segments = static_cast<std::size_t>(segments_);
+  // Prefix sums of the saturated steps: tool_before[i] = Σ_{<i} log(h p + ...) with h = ½ + a (a
+  // segment well inside the contour), background_from[i] = Σ_{>=i} with h = ½ − a.
+  std::vector<double> tool_before(segments + 1, 0.0), background_from(segments + 1, 0.0);
+  for (std::size_t i = 0; i < segments; ++i) tool_before[i + 1] = tool_before[i] + log_term(p[i], 0.5 + amplitude_);
+  for (std::size_t i = segments; i-- > 0;) background_from[i] = background_from[i + 1] + log_term(p[i], 0.5 - amplitude_);
+
+  std::vector<double> window(static_cast<std::size_t>(distribution_length_)), whole(window.size() + 2);
+  const double log_contour_prior = std::log(contour_prior_ / distribution_length_);
   for (int k = 0; k < distribution_length_; ++k) {
     double sum = 0.0;
     for (int j = 0; j < function_length_; ++j) sum += log_term(p[static_cast<std::size_t>(k + j)], window_step_[static_cast<std::size_t>(j)]);
-    log_likelihood[static_cast<std::size_t>(k)] = sum;
+    const auto kk = static_cast<std::size_t>(k);
+    window[kk] = sum;
+    // Beyond its window a candidate's step is within 3e-4 of saturated (|x| >= 4.5 segments at
+    // the default slope), so the whole line's likelihood is the window's plus the saturated sums.
+    whole[kk] = log_contour_prior + tool_before[kk] + sum + background_from[kk + static_cast<std::size_t>(function_length_)];
   }
-  const double norm = log_sum_exp(log_likelihood);
+  const double log_contour = log_sum_exp(std::vector<double>(whole.begin(), whole.end() - 2));
+  whole[window.size()] = std::log(0.5 * (1.0 - contour_prior_)) + tool_before[segments];
+  whole[window.size() + 1] = std::log(0.5 * (1.0 - contour_prior_)) + background_from[0];
+
+  LineEvidence evidence;
+  evidence.contour_probability = std::exp(log_contour - log_sum_exp(whole));
+  const double norm = log_sum_exp(window);
+  const double half_window = 0.5 * function_length_;
   double mean = 0.0, second = 0.0;
   for (int k = 0; k < distribution_length_; ++k) {
-    const double p = std::exp(log_likelihood[static_cast<std::size_t>(k)] - norm);
+    const double pk = std::exp(window[static_cast<std::size_t>(k)] - norm);
     const double t = k + half_window - 0.5 * segments_;  // candidate contour, segments from the centre
-    mean += p * t;
-    second += p * t * t;
+    mean += pk * t;
+    second += pk * t * t;
   }
   const double variance = std::max(second - mean * mean, min_variance_);
-  return {mean * scale, variance * scale * scale};
-}
-
-double LineModel::contour_probability(const std::vector<float>& log_odds) const {
-  const std::vector<double> p = tool_probabilities(log_odds);
-  std::vector<double> hypotheses;
-  hypotheses.reserve(static_cast<std::size_t>(distribution_length_) + 2);
-  const double log_contour_prior = std::log(contour_prior_ / distribution_length_);
-  for (int k = 0; k < distribution_length_; ++k) {
-    const double* step = &line_step_[static_cast<std::size_t>(k) * static_cast<std::size_t>(segments_)];
-    double sum = log_contour_prior;
-    for (int i = 0; i < segments_; ++i) sum += log_term(p[static_cast<std::size_t>(i)], step[i]);
-    hypotheses.push_back(sum);
-  }
-  const double log_contour = log_sum_exp(hypotheses);
-  double all_tool = std::log(0.5 * (1.0 - contour_prior_)), all_background = all_tool;
-  for (double p_f : p) {
-    all_tool += log_term(p_f, 0.5 + amplitude_);
-    all_background += log_term(p_f, 0.5 - amplitude_);
-  }
-  hypotheses.push_back(all_tool);
-  hypotheses.push_back(all_background);
-  return std::exp(log_contour - log_sum_exp(hypotheses));
+  evidence.distribution = {mean * scale, variance * scale * scale};
+  return evidence;
 }
 
 }  // namespace ttool::track

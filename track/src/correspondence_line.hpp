@@ -24,6 +24,13 @@ struct ContourDistribution {
   double variance_px2 = 0.0;
 };
 
+// What one line's segments say: where its contour is, and whether there is one at all.
+struct LineEvidence {
+  ContourDistribution distribution;
+  // P(contour on the line | data) against "all tool" and "all background".
+  double contour_probability = 0.0;
+};
+
 class LineModel {
  public:
   explicit LineModel(const TrackerConfig& config);
@@ -34,10 +41,11 @@ class LineModel {
   // used: the stretch either side of its centre is off the image or not tool and background.
   bool sample(const cv::Mat& bgr, const ColorHistograms& histograms, const LineGeometry& line,
               std::vector<float>& log_odds) const;
-  ContourDistribution distribution(const std::vector<float>& log_odds, int scale) const;
-  // P(contour on the line | data) against "all tool" and "all background", with prior
-  // contour_prior for the contour (spread over the candidate positions), the rest split evenly.
-  double contour_probability(const std::vector<float>& log_odds) const;
+  // The contour distribution over the candidate positions (windows of function_length segments)
+  // and the contour probability over all the segments, with prior contour_prior for the contour
+  // (spread over the candidate positions) and the rest split evenly between all tool and all
+  // background. Both in one pass: the refiner needs them for every line of every pass.
+  LineEvidence evaluate(const std::vector<float>& log_odds, int scale) const;
 
  private:
   double smoothed_step(double x_segments) const;
@@ -45,7 +53,6 @@ class LineModel {
   double amplitude_, slope_, min_variance_, contour_prior_;
   // h_f at the fixed offsets the distribution and the contour probability use.
   std::vector<double> window_step_;  // [j], j < function_length
-  std::vector<double> line_step_;    // [k * segments + i]
 };
 
 }  // namespace ttool::track

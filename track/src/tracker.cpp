@@ -1,13 +1,13 @@
 // The per-frame refiner and TTool's status machine. docs/tracker.md explains the choices.
 #include "ttool/track/tracker.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <string>
 
 #include "color_histograms.hpp"
 #include "correspondence_line.hpp"
+#include "pose_update.hpp"
 #include "ttool/core/error.hpp"
 
 namespace ttool::track {
@@ -16,20 +16,6 @@ namespace {
 
 // The model must stay this far in front of the camera for a point to be used.
 constexpr double kMinDepthMm = 1.0;
-// A single Newton step never turns or moves the model more than this: the quadratic model of
-// the line distributions holds only near the current pose.
-constexpr double kMaxStepRadians = 0.2;
-constexpr double kMaxStepMm = 20.0;
-
-using Vector6d = Eigen::Matrix<double, 6, 1>;
-using Matrix6d = Eigen::Matrix<double, 6, 6>;
-
-struct Line {
-  Eigen::Vector3d position_model;
-  LineGeometry geometry;
-  ContourDistribution distribution;
-  std::vector<float> log_odds;
-};
 
 void check_config(const TrackerConfig& c) {
   auto fail = [](const std::string& what) { throw Error("Tracker configuration: " + what + "."); };
@@ -46,6 +32,10 @@ void check_config(const TrackerConfig& c) {
   if (!(c.function_amplitude > 0.0 && c.function_amplitude < 0.5)) fail("function_amplitude must lie in (0, 0.5)");
   if (!(c.function_slope > 0.0) || !(c.min_variance_segments2 > 0.0)) fail("function_slope and min_variance_segments2 must be positive");
   if (!(c.tikhonov_rotation >= 0.0) || !(c.tikhonov_translation >= 0.0)) fail("the Tikhonov weights must be >= 0");
+  if (!(c.line_probability_min >= 0.0 && c.line_probability_min < 1.0)) fail("line_probability_min must lie in [0, 1)");
+  if (!(c.tukey_cutoff_sigmas >= 0.0)) fail("tukey_cutoff_sigmas must be >= 0 (0 switches it off)");
+  if (!(c.partly_hidden_below >= 0.0 && c.partly_hidden_below <= 1.0)) fail("partly_hidden_below must lie in [0, 1]");
+  if (!(c.axial_hold_weight >= 0.0)) fail("axial_hold_weight must be >= 0");
   const int b = c.histogram_bins;
   if (b < 2 || b > 64 || (b & (b - 1)) != 0) fail("histogram_bins must be a power of two from 2 to 64");
   if (!(c.learning_rate_foreground >= 0.0 && c.learning_rate_foreground <= 1.0) ||
@@ -101,6 +91,7 @@ struct Tracker::State {
     for (const ContourPoint& point : view.points) {
       Line line;
       line.position_model = point.position.cast<double>();
+      line.normal_model = point.normal.cast<double>();
       const Eigen::Vector3d p_cam = T * line.position_model;
       if (p_cam.z() < kMinDepthMm) continue;
       const auto projection = camera.project_with_jacobian(p_cam);
@@ -115,54 +106,28 @@ struct Tracker::State {
       line.geometry.inside_px = point.foreground_distance * px_per_mm;
       line.geometry.outside_px = point.background_distance * px_per_mm;
       if (!lines_model.sample(bgr, histograms, line.geometry, line.log_odds)) continue;
-      line.distribution = lines_model.distribution(line.log_odds, scale);
+      const LineEvidence evidence = lines_model.evaluate(line.log_odds, scale);
+      line.distribution = evidence.distribution;
+      line.contour_probability = evidence.contour_probability;
       lines.push_back(std::move(line));
     }
     return lines;
   }
 
-  // One regularised Gauss–Newton step on the lines' contour distributions, in the model frame:
-  // T ← T · exp([ω, v]).
-  void newton_step(const std::vector<Line>& lines, Pose& T) const {
-    Matrix6d H = Matrix6d::Zero();
-    Vector6d g = Vector6d::Zero();
-    const Eigen::Matrix3d R = T.linear();
-    int used = 0;
-    for (const Line& line : lines) {
-      const Eigen::Vector3d p_cam = T * line.position_model;
-      if (p_cam.z() < kMinDepthMm) continue;
-      const auto projection = camera.project_with_jacobian(p_cam);
-      if (!projection) continue;
-      const double along = line.geometry.normal.dot(projection->pixel - line.geometry.centre);
-      const double residual = along - line.distribution.mean_px;
-      const double weight = 1.0 / line.distribution.variance_px2;
-      const Eigen::Vector3d b = R.transpose() * (projection->jacobian.transpose() * line.geometry.normal);
-      Vector6d j;
-      j << line.position_model.cross(b), b;
-      H.noalias() += weight * j * j.transpose();
-      g.noalias() += weight * residual * j;
-      ++used;
-    }
-    if (used == 0) return;
-    H.diagonal().head<3>().array() += config.tikhonov_rotation;
-    H.diagonal().tail<3>().array() += config.tikhonov_translation;
-    const Vector6d theta = -H.ldlt().solve(g);
-    if (!theta.allFinite()) return;
-    Eigen::Vector3d omega = theta.head<3>(), v = theta.tail<3>();
-    if (omega.norm() > kMaxStepRadians) omega *= kMaxStepRadians / omega.norm();
-    if (v.norm() > kMaxStepMm) v *= kMaxStepMm / v.norm();
-    Pose next = T;
-    next.translation() += R * v;
-    if (omega.norm() > 0.0) next.linear() = R * Eigen::AngleAxisd(omega.norm(), omega.normalized()).toRotationMatrix();
-    if (finite_pose(next)) T = next;
-  }
-
-  double mean_contour_probability(const std::vector<Line>& lines) const {
+  static double mean_contour_probability(const std::vector<Line>& lines) {
     if (lines.empty()) return 0.0;
     double sum = 0.0;
-    for (const Line& line : lines) sum += lines_model.contour_probability(line.log_odds);
+    for (const Line& line : lines) sum += line.contour_probability;
     const double mean = sum / static_cast<double>(lines.size());
     return std::isfinite(mean) ? mean : 0.0;
+  }
+
+  // Share of the lines that see the contour; 0 without lines.
+  double visible_share(const std::vector<Line>& lines) const {
+    if (lines.empty()) return 0.0;
+    int seen = 0;
+    for (const Line& line : lines) seen += line.contour_probability >= config.line_probability_min;
+    return static_cast<double>(seen) / static_cast<double>(lines.size());
   }
 
   // Pixels along each line at the final pose: inside the contour for the tool, outside for the background.
@@ -224,21 +189,26 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
     const std::vector<Line> lines = s.make_lines(bgr, s.pose, s.config.segment_scales.back());
     result.lines = static_cast<int>(lines.size());
     result.score = s.mean_contour_probability(lines);
+    result.visible_share = s.visible_share(lines);
     result.status = TrackStatus::freeze;
     result.pose = s.pose;
     return result;
   }
 
   Pose refined = s.pose;
+  StepPrior prior;
+  prior.prediction = s.pose;
   const int rounds = s.acquiring ? s.config.acquisition_rounds : 1;
   for (int round = 0; round < rounds; ++round) {
     for (int scale : s.config.segment_scales) {
       const std::vector<Line> lines = s.make_lines(bgr, refined, scale);
-      for (int step = 0; step < s.config.newton_steps_per_pass; ++step) s.newton_step(lines, refined);
+      prior.partly_hidden = s.visible_share(lines) < s.config.partly_hidden_below;
+      for (int step = 0; step < s.config.newton_steps_per_pass; ++step) newton_step(s.camera, lines, s.config, prior, refined);
     }
     const std::vector<Line> final_lines = s.make_lines(bgr, refined, s.config.segment_scales.back());
     result.lines = static_cast<int>(final_lines.size());
     result.score = s.mean_contour_probability(final_lines);
+    result.visible_share = s.visible_share(final_lines);
     if (result.lines == 0 || result.score >= s.config.freeze_below || round + 1 == rounds) break;
     // Statistics learnt at the rough pose mix tool and background; the refined pose is better.
     if (!s.colours_confirmed) s.learn_colours(bgr, refined, true);

@@ -7,4 +7,9 @@ target_link_libraries(ttool_track_bench PRIVATE ttool::track ttool::core CLI11::
   opencv_imgcodecs TBB::tbb)
 target_compile_definitions(ttool_track_bench PRIVATE
   TTOOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" TTOOL_BENCH_CACHE="${CMAKE_BINARY_DIR}/bench-cache/track" TTOOL_EXE="$<TARGET_FILE:ttool>")
-add_dependencies(ttool_track_bench ttool)
+# `ttool` is only run to render a set that is not cached yet; tracking a cached or --dataset set
+# does not need it, so a tracker-only build can switch the (whole-tree) dependency off.
+option(TTOOL_TRACK_BENCH_BUILDS_TTOOL "Build the ttool executable with ttool_track_bench (needed to render sets)" ON)
+if(TTOOL_TRACK_BENCH_BUILDS_TTOOL)
+  add_dependencies(ttool_track_bench ttool)
+endif()

@@ -20,6 +20,7 @@ FrameError frame_error(const Pose& estimate, const Pose& truth, const ToolAxis& 
   e.tip_mm = (estimate * tip - truth * tip).norm();
   e.base_mm = (estimate * base - truth * base).norm();
   e.axis_deg = std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / M_PI;
+  e.axial_mm = b.dot(estimate * base - truth * base);
   return e;
 }
 

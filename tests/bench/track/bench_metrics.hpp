@@ -22,6 +22,9 @@ struct FrameError {
   double tip_mm = 0.0;
   double base_mm = 0.0;
   double axis_deg = 0.0;
+  // The base's error along the true tool axis (signed, + towards the tip): the direction a bit's
+  // sides do not show, so it is reported apart.
+  double axial_mm = 0.0;
 };
 FrameError frame_error(const Pose& estimate, const Pose& truth, const ToolAxis& axis);
 // Within 2 mm at both tip and base and 2° on the axis: the benchmark's success.

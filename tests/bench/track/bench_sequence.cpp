@@ -69,6 +69,8 @@ Sequence read_sequence(const fs::path& dataset, int scene_id) {
     SequenceFrame frame;
     frame.rgb = dataset / record.at("rgb_file").get<std::string>();
     frame.truth = pose_from_bop_json(record.at("scene_gt").at(0), records[i].string());
+    if (record.contains("scene_gt_info") && !record.at("scene_gt_info").empty())
+      frame.visible_fraction = record.at("scene_gt_info").at(0).value("visib_fract", 1.0);
     sequence.frames.push_back(frame);
   }
   return sequence;

@@ -13,6 +13,9 @@ namespace ttool::bench {
 struct SequenceFrame {
   std::filesystem::path rgb;
   Pose truth;  // T_cm of the tool, mm
+  // Share of the tool's silhouette that is not hidden (BOP visib_fract): splits the figures into
+  // "in the air" and "in the wood" frames, for scoring only.
+  double visible_fraction = 1.0;
 };
 
 struct Sequence {

@@ -16,7 +16,9 @@
 #include <ctime>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <map>
 #include <random>
+#include <sstream>
 
 #include "bench_metrics.hpp"
 #include "bench_sequence.hpp"
@@ -35,9 +37,8 @@ namespace fs = std::filesystem;
 struct SequenceResult {
   std::string tool_id;
   std::vector<bench::FrameError> errors;
-  std::vector<double> wall_ms, cpu_ms, scores;
+  std::vector<double> wall_ms, cpu_ms, scores, visible, seen_share;
   std::vector<track::TrackStatus> statuses;
-  int status_counts[3] = {0, 0, 0};  // TRACK, FREEZE, RESET
 };
 
 double thread_cpu_ms() {
@@ -71,15 +72,53 @@ track::ViewpointModel tracker_model(const ToolLibrary& library, const std::strin
   return track::load_tracker_model(library, id);
 }
 
+// `--set NAME=VALUE`: one TrackerConfig field changed from its default, to measure a variant.
+void apply_setting(track::TrackerConfig& config, const std::string& setting) {
+  const auto eq = setting.find('=');
+  const std::string name = setting.substr(0, eq);
+  const std::map<std::string, double*> reals = {
+      {"reset_below", &config.reset_below}, {"freeze_below", &config.freeze_below},
+      {"contour_prior", &config.contour_prior}, {"function_amplitude", &config.function_amplitude},
+      {"function_slope", &config.function_slope}, {"min_variance_segments2", &config.min_variance_segments2},
+      {"tikhonov_rotation", &config.tikhonov_rotation}, {"tikhonov_translation", &config.tikhonov_translation},
+      {"line_probability_min", &config.line_probability_min}, {"tukey_cutoff_sigmas", &config.tukey_cutoff_sigmas},
+      {"partly_hidden_below", &config.partly_hidden_below}, {"axial_hold_weight", &config.axial_hold_weight},
+      {"learning_rate_foreground", &config.learning_rate_foreground},
+      {"learning_rate_background", &config.learning_rate_background},
+      {"histogram_line_length_px", &config.histogram_line_length_px}};
+  const std::map<std::string, int*> integers = {
+      {"newton_steps_per_pass", &config.newton_steps_per_pass}, {"acquisition_rounds", &config.acquisition_rounds},
+      {"function_length", &config.function_length}, {"distribution_length", &config.distribution_length},
+      {"histogram_bins", &config.histogram_bins}};
+  if (eq == std::string::npos) throw Error(fmt::format("--set {} has no `=`; write e.g. --set axial_hold_weight=500.", setting));
+  const std::string value = setting.substr(eq + 1);
+  try {
+    if (auto r = reals.find(name); r != reals.end()) {
+      *r->second = std::stod(value);
+    } else if (auto i = integers.find(name); i != integers.end()) {
+      *i->second = std::stoi(value);
+    } else if (name == "segment_scales") {
+      config.segment_scales.clear();
+      std::stringstream list(value);
+      for (std::string item; std::getline(list, item, ',');) config.segment_scales.push_back(std::stoi(item));
+    } else {
+      throw Error(fmt::format("--set {}: {} is not a TrackerConfig field the bench can set; see track/include/ttool/track/tracker_config.hpp.",
+                              setting, name));
+    }
+  } catch (const std::logic_error&) {
+    throw Error(fmt::format("--set {}: `{}` is not a number; write e.g. --set {}=0.5.", setting, value, name));
+  }
+}
+
 SequenceResult track_sequence(const bench::Sequence& sequence, const ToolLibrary& library, const Camera& camera,
-                              unsigned seed) {
+                              unsigned seed, const track::TrackerConfig& config) {
   track::ViewpointModel model = tracker_model(library, sequence.tool_id);
   const Eigen::Vector3d centre = model.centre_mm;
   const ToolEntry entry = library.get(sequence.tool_id);
   const bench::ToolAxis axis{entry.qa.bbox_min.z(), entry.qa.bbox_max.z()};
   std::mt19937 rng(seed * 1000u + static_cast<unsigned>(sequence.scene_id));
   const Pose start = perturbed(sequence.frames.front().truth, centre, 5.0, 5.0, rng);
-  track::Tracker tracker(std::move(model), camera, start);
+  track::Tracker tracker(std::move(model), camera, start, config);
 
   SequenceResult result;
   result.tool_id = sequence.tool_id;
@@ -92,8 +131,9 @@ SequenceResult track_sequence(const bench::Sequence& sequence, const ToolLibrary
     result.cpu_ms.push_back(thread_cpu_ms() - cpu0);
     result.wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count());
     result.errors.push_back(bench::frame_error(r.pose, frame.truth, axis));
-    ++result.status_counts[static_cast<int>(r.status)];
     result.scores.push_back(r.score);
+    result.visible.push_back(frame.visible_fraction);
+    result.seen_share.push_back(r.visible_share);
     result.statuses.push_back(r.status);
   }
   return result;
@@ -104,20 +144,32 @@ struct Summary {
   int frames = 0, counts[3] = {0, 0, 0};
 };
 
-Summary summarise(const std::vector<const SequenceResult*>& results) {
+// Which frames a summary covers, by the tool's visible share (ground truth, for scoring only).
+enum class Phase { all, air, wood };
+// Below this visible share the bit counts as in the wood (the stand-free sequences show the
+// whole bit in the air, give or take the chuck's rim).
+constexpr double kInTheWood = 0.97;
+
+bool in_phase(double visible, Phase phase) {
+  return phase == Phase::all || (phase == Phase::air) == (visible >= kInTheWood);
+}
+
+Summary summarise(const std::vector<const SequenceResult*>& results, Phase phase = Phase::all) {
   std::vector<double> tip, base, axis, wall, cpu;
   int ok = 0;
   Summary s;
   for (const auto* r : results) {
-    for (const auto& e : r->errors) {
+    for (std::size_t i = 0; i < r->errors.size(); ++i) {
+      if (!in_phase(r->visible[i], phase)) continue;
+      const auto& e = r->errors[i];
       tip.push_back(e.tip_mm);
       base.push_back(e.base_mm);
       axis.push_back(e.axis_deg);
       ok += bench::frame_succeeds(e);
+      wall.push_back(r->wall_ms[i]);
+      cpu.push_back(r->cpu_ms[i]);
+      ++s.counts[static_cast<int>(r->statuses[i])];
     }
-    wall.insert(wall.end(), r->wall_ms.begin(), r->wall_ms.end());
-    cpu.insert(cpu.end(), r->cpu_ms.begin(), r->cpu_ms.end());
-    for (int k = 0; k < 3; ++k) s.counts[k] += r->status_counts[k];
   }
   s.frames = static_cast<int>(tip.size());
   s.tip = bench::mean(tip);
@@ -161,6 +213,8 @@ int run(int argc, char** argv) {
   app.add_option("--dataset", dataset, "Track an existing `ttool render` output of a sequence recipe instead");
   app.add_option("--library", library_dir, "The library the --dataset was rendered from (default CACHE/lib)");
   std::string per_frame;
+  std::vector<std::string> settings;
+  app.add_option("--set", settings, "Change a TrackerConfig field, NAME=VALUE (repeatable; segment_scales=6,4,2,1,1)");
   app.add_option("--per-frame", per_frame, "Also write every frame's errors, status, score and time to this CSV file");
   app.add_option("--real-data", real_data, "Real data folder (TTool's calibration, HDRIs, eval_results.csv)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -200,6 +254,9 @@ int run(int argc, char** argv) {
   // Tracker models are built (on all cores) before any timing starts.
   for (const auto& sequence : sequences_read) tracker_model(library, sequence.tool_id);
 
+  track::TrackerConfig config;
+  for (const auto& setting : settings) apply_setting(config, setting);
+
   const std::string machine_before = bench::machine_description();
   std::vector<SequenceResult> results;
   {
@@ -209,13 +266,16 @@ int run(int argc, char** argv) {
     for (const auto& sequence : sequences_read) {
       std::fprintf(stderr, "tracking scene %d (%s, %zu frames)\n", sequence.scene_id, sequence.tool_id.c_str(),
                    sequence.frames.size());
-      results.push_back(track_sequence(sequence, library, camera, seed));
+      results.push_back(track_sequence(sequence, library, camera, seed, config));
     }
   }
 
   std::printf("Tracker benchmark: %zu sequences of %s, %dx%d, %d spp, start 5 mm / 5 deg off the truth (seed %u)\n",
               results.size(), data_dir.string().c_str(), camera.width(), camera.height(), spp, seed);
-  std::printf("machine: %s (at the start); load average %.2f at the end\n\n", machine_before.c_str(), bench::load_average());
+  std::printf("machine: %s (at the start); load average %.2f at the end\n", machine_before.c_str(), bench::load_average());
+  std::string changed;
+  for (const auto& setting : settings) changed += " " + setting;
+  std::printf("tracker configuration: %s\n\n", changed.empty() ? "the defaults" : ("defaults but" + changed).c_str());
   std::printf("| tool | frames | tip mm | base mm | axis ° | success (2 mm, 2°) | TRACK/FREEZE/RESET | wall ms median / p95 | "
               "CPU ms median / p95 | TTool tip mm | TTool base mm | TTool axis ° |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -227,17 +287,19 @@ int run(int argc, char** argv) {
   }
   const Summary total = summarise(all);
   if (!per_frame.empty()) {
-    std::string csv = "tool,frame,tip_mm,base_mm,axis_deg,status,score,wall_ms,cpu_ms\n";
+    std::string csv = "tool,frame,visible,tip_mm,base_mm,axis_deg,axial_mm,status,score,seen_share,wall_ms,cpu_ms\n";
     for (const auto& r : results)
       for (std::size_t i = 0; i < r.errors.size(); ++i)
-        csv += fmt::format("{},{},{:.3f},{:.3f},{:.3f},{},{:.4f},{:.3f},{:.3f}\n", r.tool_id, i, r.errors[i].tip_mm,
-                           r.errors[i].base_mm, r.errors[i].axis_deg, track::to_string(r.statuses[i]), r.scores[i],
-                           r.wall_ms[i], r.cpu_ms[i]);
+        csv += fmt::format("{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{:.4f},{:.3f},{:.3f},{:.3f}\n", r.tool_id, i, r.visible[i],
+                           r.errors[i].tip_mm, r.errors[i].base_mm, r.errors[i].axis_deg, r.errors[i].axial_mm,
+                           track::to_string(r.statuses[i]), r.scores[i], r.seen_share[i], r.wall_ms[i], r.cpu_ms[i]);
     write_file_atomic(per_frame, csv);
   }
   // TTool's headline over 162 operations with 9 tools (3.9 ± 1 mm, 1.19 ± 0.6°) is the mean
   // position error (tip and base together).
-  std::printf("%s\n\n", row("**all**", total, nullptr).c_str());
+  std::printf("%s\n", row("**all**", total, nullptr).c_str());
+  std::printf("%s\n", row(fmt::format("in the air (visible >= {:.2f})", kInTheWood), summarise(all, Phase::air), nullptr).c_str());
+  std::printf("%s\n\n", row(fmt::format("in the wood (visible < {:.2f})", kInTheWood), summarise(all, Phase::wood), nullptr).c_str());
   std::printf("TTool (published, 162 operations, 9 tools): mean position error 3.9 +- 1 mm, axis 1.19 +- 0.6 deg; its refiner "
               "takes 34 ms a frame at 1280x720 here (docs field notes).\n");
   std::printf("goals: tip %.2f and base %.2f mm <= 1 mm: %s; axis %.2f deg <= 0.5: %s; success %.1f %% >= 98: %s; median CPU "

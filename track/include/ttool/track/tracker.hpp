@@ -25,6 +25,9 @@ struct FrameResult {
   TrackStatus status = TrackStatus::freeze;
   double score = 0.0;  // mean contour probability of the selected lines, 0 with none; never NaN
   int lines = 0;       // correspondence lines the score is the mean of
+  // Share of those lines that see the contour (P(h|C) >= line_probability_min): below
+  // partly_hidden_below the bit counts as partly hidden (docs/tracker.md, occlusion).
+  double visible_share = 0.0;
   bool paused = false;
   Pose pose = Pose::Identity();  // T_cm after this frame, mm
 };

@@ -46,6 +46,25 @@ struct TrackerConfig {
   double tikhonov_rotation = 5000.0;
   double tikhonov_translation = 2.0;
 
+  // Occlusion by the wood (issue 7). A line whose contour probability P(h|C), at its own scale,
+  // is below `line_probability_min` does not see the tool's contour (both sides read as
+  // background where the bit is inside the beam, or its evidence is flat) and is left out of the
+  // pose update, so a hidden part of the bit does not pull the model. Low on purpose: on the
+  // benchmark's 1-spp frames half the lines of a bit in the air score below 0.5 (clutter, noise),
+  // and 0.05 measured best of 0, 0.05, 0.2, 0.5 (docs/benchmarks.md, "Tracker").
+  double line_probability_min = 0.05;
+  // Tukey's biweight on each line's residual, cut off at this many of the line's standard
+  // deviations (0 switches it off): a line locked on clutter or on the wood's edge stops pulling.
+  // 2 measured best of 1.5, 2, 3.
+  double tukey_cutoff_sigmas = 2.0;
+  // When fewer than this share of the lines see the contour, the bit counts as partly hidden: the
+  // lines at its tip end (contour normal within 45° of the tool axis, +z) are left out, because
+  // what they see is the edge of the wood, not the tip, and the translation along the axis,
+  // which the bit's sides barely show, is held to the frame's prediction with
+  // `axial_hold_weight` (px² per mm², like the Tikhonov weights).
+  double partly_hidden_below = 0.45;
+  double axial_hold_weight = 1000.0;
+
   // Colour statistics: RGB histograms with this many bins per channel (a power of two), learnt
   // from pixels along the lines after each tracked frame.
   int histogram_bins = 16;
