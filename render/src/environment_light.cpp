@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <memory>
-#include <type_traits>
 
 #include "ttool/core/error.hpp"
 #include "ttool/render/environment.hpp"
@@ -52,17 +51,6 @@ std::vector<float> row_sums(const std::vector<float>& weights, int width, int he
   return sums;
 }
 
-// Every pixel's cdf_end and guide again, row-major, in the Texel block right after the Texels.
-struct ColumnTables {
-  float* cdf_end;
-  int* guide;
-};
-template <typename TexelT>
-ColumnTables column_tables(TexelT* texels, std::size_t count) {
-  auto* cdf_end = reinterpret_cast<float*>(const_cast<std::remove_const_t<TexelT>*>(texels) + count);
-  return {cdf_end, reinterpret_cast<int*>(cdf_end + count)};
-}
-
 const std::shared_ptr<const Image>& checked(const std::shared_ptr<const Image>& image) {
   if (!image || image->width < 2 || image->height < 2) {
     throw Error("the environment map is empty; give an equirectangular HDR image of at least 2 × 2 pixels.");
@@ -72,7 +60,7 @@ const std::shared_ptr<const Image>& checked(const std::shared_ptr<const Image>& 
 
 }  // namespace
 
-void EnvironmentLight::FreeDeleter::operator()(Texel* p) const { std::free(p); }
+void EnvironmentLight::FreeDeleter::operator()(void* p) const { std::free(p); }
 
 Eigen::Vector2f equirect_uv_from_direction(const Eigen::Vector3f& d) {
   if (!d.allFinite()) return {0.0f, 0.0f};
@@ -101,82 +89,67 @@ EnvironmentLight::EnvironmentLight(std::shared_ptr<const Image> image, const Eig
   const int w = image_->width;
   const int h = image_->height;
   const std::size_t count = static_cast<std::size_t>(w) * h;
-  {
-    // Lookups land anywhere in the map: on 2 MB pages they miss the TLB far less often. The block
-    // also holds, after the Texels, compact copies of every row's cdf and guide (see
-    // column_tables()): the search for a column then reads 8 bytes per pixel instead of 24, which
-    // keeps far more of it in cache.
-    constexpr std::size_t kHugePage = 2u << 20;
-    const std::size_t used = count * (sizeof(Texel) + sizeof(float) + sizeof(int));
-    const std::size_t bytes = (used + kHugePage - 1) / kHugePage * kHugePage;
-    void* memory = std::aligned_alloc(kHugePage, bytes);
-    if (!memory) throw Error("out of memory for the environment map's sampling tables; use a smaller map.");
+  blocks_per_row_ = (w + kBlock - 1) / kBlock;
+  const std::size_t blocks = static_cast<std::size_t>(blocks_per_row_) * h;
+  constexpr std::size_t kHugePage = 2u << 20;
+  const std::size_t used = count * (sizeof(Texel) + sizeof(float)) + blocks * sizeof(float);
+  const std::size_t bytes = (used + kHugePage - 1) / kHugePage * kHugePage;
+  void* memory = std::aligned_alloc(kHugePage, bytes);
+  if (!memory) throw Error("out of memory for the environment map's sampling tables; use a smaller map.");
 #ifdef MADV_HUGEPAGE
-    madvise(memory, bytes, MADV_HUGEPAGE);
+  madvise(memory, bytes, MADV_HUGEPAGE);
 #endif
-    auto* texels = static_cast<Texel*>(memory);
-    std::uninitialized_default_construct_n(texels, count);
-    std::uninitialized_default_construct_n(reinterpret_cast<float*>(texels + count), count);
-    std::uninitialized_default_construct_n(reinterpret_cast<int*>(reinterpret_cast<float*>(texels + count) + count),
-                                           count);
-    texels_.reset(texels);
-  }
+  memory_.reset(memory);
+  Texel* texels = static_cast<Texel*>(memory);
+  std::uninitialized_default_construct_n(texels, count);
+  float* cdf_end = reinterpret_cast<float*>(texels + count);
+  std::uninitialized_default_construct_n(cdf_end, count);
+  float* block_end = cdf_end + count;
+  std::uninitialized_default_construct_n(block_end, blocks);
   for (int y = 0; y < h; ++y) {
     const float* row = &weights_[static_cast<std::size_t>(y) * w];
+    float* row_cdf = cdf_end + static_cast<std::size_t>(y) * w;
     double sum = 0.0;
     for (int x = 0; x < w; ++x) sum += row[x];
+    const float row_density = rows_.bin_density(y);
     double running = 0.0;
     for (int x = 0; x < w; ++x) {
-      Texel& t = texels_[static_cast<std::size_t>(y) * w + x];
       running += row[x];
-      t.cdf_end = sum > 0.0 ? static_cast<float>(running / sum) : static_cast<float>(x + 1) / static_cast<float>(w);
-      t.density = sum > 0.0 ? static_cast<float>(row[x] / sum * w) : 1.0f;
+      row_cdf[x] = sum > 0.0 ? static_cast<float>(running / sum) : static_cast<float>(x + 1) / static_cast<float>(w);
+      const float column_density = sum > 0.0 ? static_cast<float>(row[x] / sum * w) : 1.0f;
+      Texel& t = texels[static_cast<std::size_t>(y) * w + x];
       t.radiance = intensity_ * image_->pixel(x, y);
+      t.pdf_area = row_density * column_density;
     }
-    texels_[static_cast<std::size_t>(y) * w + w - 1].cdf_end = 1.0f;
-    int bin = 0;
-    for (int x = 0; x < w; ++x) {
-      const float u = static_cast<float>(x) / static_cast<float>(w);
-      while (bin + 1 < w && texels_[static_cast<std::size_t>(y) * w + bin].cdf_end <= u) ++bin;
-      texels_[static_cast<std::size_t>(y) * w + x].guide = bin;
+    row_cdf[w - 1] = 1.0f;
+    for (int b = 0; b < blocks_per_row_; ++b) {
+      block_end[static_cast<std::size_t>(y) * blocks_per_row_ + b] = row_cdf[std::min((b + 1) * kBlock, w) - 1];
     }
   }
-  const ColumnTables tables = column_tables(texels_.get(), count);
-  for (std::size_t i = 0; i < count; ++i) {
-    tables.cdf_end[i] = texels_[i].cdf_end;
-    tables.guide[i] = texels_[i].guide;
-  }
+  texels_ = texels;
+  cdf_end_ = cdf_end;
+  block_end_ = block_end;
 }
 
-Eigen::Vector2i EnvironmentLight::pixel_of(const Eigen::Vector2f& uv) const {
-  return {std::min(static_cast<int>(uv.x() * static_cast<float>(image_->width)), image_->width - 1),
-          std::min(static_cast<int>(uv.y() * static_cast<float>(image_->height)), image_->height - 1)};
+std::size_t EnvironmentLight::texel_index(const Eigen::Vector3f& d_env) const {
+  const Eigen::Vector2f uv = equirect_uv_from_direction(d_env);
+  const int x = std::min(static_cast<int>(uv.x() * static_cast<float>(image_->width)), image_->width - 1);
+  const int y = std::min(static_cast<int>(uv.y() * static_cast<float>(image_->height)), image_->height - 1);
+  return static_cast<std::size_t>(y) * image_->width + x;
 }
 
-int EnvironmentLight::sample_column(int row, float u) const {
-  const int w = image_->width;
-  const std::size_t count = static_cast<std::size_t>(w) * image_->height;
-  const ColumnTables tables = column_tables(texels_.get(), count);
-  const float* cdf_end = tables.cdf_end + static_cast<std::size_t>(row) * w;
-  const int* guide = tables.guide + static_cast<std::size_t>(row) * w;
-  const int k = std::min(static_cast<int>(u * static_cast<float>(w)), w - 1);
-  // The answer lies between the pixels holding k / w and (k + 1) / w.
-  int lo = guide[k];
-  int hi = k + 1 < w ? guide[k + 1] : w - 1;
-  while (lo < hi) {
-    const int mid = (lo + hi) / 2;
-    if (cdf_end[mid] <= u) {
-      lo = mid + 1;
-    } else {
-      hi = mid;
-    }
-  }
-  return lo;
+int EnvironmentLight::row_block(int row, float u) const {
+  // The first block whose last cdf value exceeds u; the row's last value is 1 > u.
+  const float* block_end = block_end_ + static_cast<std::size_t>(row) * blocks_per_row_;
+  // Ask for all of the row's lines at once, so that the search waits for one miss, not one per
+  // step.
+  constexpr int kFloatsPerLine = 64 / sizeof(float);
+  for (int b = 0; b < blocks_per_row_; b += kFloatsPerLine) __builtin_prefetch(block_end + b);
+  return static_cast<int>(std::upper_bound(block_end, block_end + (blocks_per_row_ - 1), u) - block_end);
 }
 
 Rgb EnvironmentLight::radiance(const Eigen::Vector3f& direction_world) const {
-  const Eigen::Vector2i p = pixel_of(equirect_uv_from_direction(env_from_world_ * direction_world));
-  return texel(p.x(), p.y()).radiance;
+  return texels_[texel_index(env_from_world_ * direction_world)].radiance;
 }
 
 Rgb EnvironmentLight::background(const Eigen::Vector3f& direction_world) const {
@@ -186,29 +159,61 @@ Rgb EnvironmentLight::background(const Eigen::Vector3f& direction_world) const {
 
 float EnvironmentLight::pdf(const Eigen::Vector3f& direction_world) const { return evaluate(direction_world).pdf; }
 
-EnvironmentLight::Sample EnvironmentLight::evaluate(const Eigen::Vector3f& direction_world) const {
+EnvironmentLight::Lookup EnvironmentLight::locate(const Eigen::Vector3f& direction_world) const {
   const Eigen::Vector3f d = env_from_world_ * direction_world;
-  const Eigen::Vector2f uv = equirect_uv_from_direction(d);
-  const Eigen::Vector2i p = pixel_of(uv);
-  const Texel& t = texel(p.x(), p.y());
+  const std::size_t index = texel_index(d);
+  __builtin_prefetch(&texels_[index]);
+  return {direction_world, d, index};
+}
+
+EnvironmentLight::Sample EnvironmentLight::evaluate(const Eigen::Vector3f& direction_world) const {
+  return evaluate(locate(direction_world));
+}
+
+EnvironmentLight::Sample EnvironmentLight::evaluate(const Lookup& lookup) const {
+  const Eigen::Vector3f& d = lookup.direction_env;
+  const Texel& t = texels_[lookup.texel];
   // sin θ straight from the direction (no sin(acos z)): exact where sample() made it, and
   // accurate near the poles.
   const float length_squared = d.squaredNorm();
   const float sin_theta = length_squared > 0.0f ? std::sqrt((d.x() * d.x() + d.y() * d.y()) / length_squared) : 0.0f;
-  const float pdf = sin_theta > 1e-6f && std::isfinite(sin_theta)
-                        ? rows_.pdf(uv.y()) * t.density / (2.0f * kPi * kPi * sin_theta)
-                        : 0.0f;
-  return {direction_world, t.radiance, pdf};
+  const float pdf =
+      sin_theta > 1e-6f && std::isfinite(sin_theta) ? t.pdf_area / (2.0f * kPi * kPi * sin_theta) : 0.0f;
+  return {lookup.direction_world, t.radiance, pdf};
+}
+
+EnvironmentLight::PendingSample EnvironmentLight::begin_sample(const Eigen::Vector2f& u) const {
+  PendingSample pending{u, rows_.sample(u.y()), 0};
+  const int row = pending.row.bin;
+  pending.block = row_block(row, u.x());
+  // The block's cdf values (one cache line, and the line before for the block's first pixel's
+  // left edge) and its Texels (four lines).
+  const int w = image_->width;
+  const std::size_t first = static_cast<std::size_t>(row) * w + static_cast<std::size_t>(pending.block) * kBlock;
+  const std::size_t count = std::min<std::size_t>(kBlock, static_cast<std::size_t>(row + 1) * w - first);
+  __builtin_prefetch(cdf_end_ + first);
+  if (pending.block > 0) __builtin_prefetch(cdf_end_ + first - 1);
+  constexpr std::size_t kTexelsPerLine = 64 / sizeof(Texel);
+  for (std::size_t i = 0; i < count; i += kTexelsPerLine) __builtin_prefetch(texels_ + first + i);
+  __builtin_prefetch(texels_ + first + count - 1);
+  return pending;
 }
 
 std::optional<EnvironmentLight::Sample> EnvironmentLight::sample(const Eigen::Vector2f& u) const {
-  const auto v = rows_.sample(u.y());
+  return sample(begin_sample(u));
+}
+
+std::optional<EnvironmentLight::Sample> EnvironmentLight::sample(const PendingSample& pending) const {
+  const Eigen::Vector2f& u = pending.u;
+  const auto& v = pending.row;
   const int row = v.bin;
-  const int column = sample_column(row, u.x());
   const int w = image_->width;
-  const float* cdf_end = column_tables(texels_.get(), static_cast<std::size_t>(w) * image_->height).cdf_end +
-                         static_cast<std::size_t>(row) * w;
-  const Texel& t = texel(column, row);
+  const float* cdf_end = cdf_end_ + static_cast<std::size_t>(row) * w;
+  // The first pixel of the block whose cdf exceeds u (the block's last one does).
+  const int first = pending.block * kBlock;
+  const int last = std::min(first + kBlock, w) - 1;
+  const int column = static_cast<int>(std::upper_bound(cdf_end + first, cdf_end + last, u.x()) - cdf_end);
+  const Texel& t = texels_[static_cast<std::size_t>(row) * w + column];
   const float start = column > 0 ? cdf_end[column - 1] : 0.0f;
   const float width = cdf_end[column] - start;
   const float offset = width > 0.0f ? std::clamp((u.x() - start) / width, 0.0f, 1.0f) : 0.5f;
@@ -220,7 +225,7 @@ std::optional<EnvironmentLight::Sample> EnvironmentLight::sample(const Eigen::Ve
   const float phi = kPi - 2.0f * kPi * x;
   const float sin_theta = std::sin(theta);
   if (!(sin_theta > 1e-6f)) return std::nullopt;
-  const float pdf = v.pdf * t.density / (2.0f * kPi * kPi * sin_theta);
+  const float pdf = t.pdf_area / (2.0f * kPi * kPi * sin_theta);
   if (!(pdf > 0.0f)) return std::nullopt;
   const Eigen::Vector3f d_env(sin_theta * std::cos(phi), sin_theta * std::sin(phi), std::cos(theta));
   const Eigen::Vector3f d = (world_from_env_ * d_env).normalized();

@@ -124,13 +124,19 @@ bool PathTracer::occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& 
   return ray.tfar < 0.0f;
 }
 
-Rgb PathTracer::radiance(const Ray& camera_ray, const Hit& first_hit, SampleStream& rng) const {
+Rgb PathTracer::radiance(const Ray& camera_ray, const Hit& first_hit, SampleStream& rng,
+                         const EnvironmentLight::PendingSample& first_light) const {
   const EnvironmentLight& environment = *scene_.environment;
   Rgb radiance = Rgb::Zero();
   Rgb throughput = Rgb::Ones();
   Ray ray = camera_ray;
   Hit hit = first_hit;
   float previous_pdf = 0.0f;  // BSDF density of the last bounce; 0 for the camera ray
+  // The environment sample of the current vertex and where the current ray would meet the
+  // environment, both begun before the ray was traced (the first numbers a vertex draws are
+  // its environment sample's, so drawing them early changes no number).
+  EnvironmentLight::PendingSample light_start = first_light;
+  EnvironmentLight::Lookup escape{};
   // `scatterings` counts the surface interactions on the light's way to the camera: 1 is direct
   // lighting (a light sampled from, or a BSDF-sampled ray reaching a light from, the first hit),
   // which is never clamped; more is indirect, as Cycles splits "Clamp Direct" and "Clamp Indirect".
@@ -152,7 +158,7 @@ Rgb PathTracer::radiance(const Ray& camera_ray, const Hit& first_hit, SampleStre
       if (bounce == 0) {
         if (scene_.environment_visible) add(throughput * environment.background(ray.direction), bounce);
       } else {
-        const auto light = environment.evaluate(ray.direction);
+        const auto light = environment.evaluate(escape);
         add(throughput * light.radiance * power_heuristic(previous_pdf, light.pdf), bounce);
       }
       break;
@@ -178,23 +184,35 @@ Rgb PathTracer::radiance(const Ray& camera_ray, const Hit& first_hit, SampleStre
     const Eigen::Vector3f wo = it.to_local(-ray.direction);
     const Bsdf& bsdf = *object.bsdf;
 
+    // The BSDF sample comes first, so that its ray's environment record loads while the shadow
+    // rays are traced; its numbers still come after the area lights' (which `light_numbers`
+    // replays), as the stream's order of draws is part of the image.
+    SampleStream light_numbers = rng;
+    rng.skip(SampleStream::kDrawsPerTriple * scene_.lights.size());
+    const auto sample = bsdf.sample(it.properties, wo, rng.next3());
+    Eigen::Vector3f direction = Eigen::Vector3f::Zero();
+    bool continues = false;
+    if (sample) {
+      direction = it.to_world(sample->wi).normalized();
+      // Below the geometric surface (or not a number): the path ends rather than leak light.
+      continues = direction.dot(it.geometric_normal) > 0.0f;
+    }
+    if (continues) escape = environment.locate(direction);
+
     // Next-event estimation: the environment.
-    {
-      const Eigen::Vector2f u = rng.next2();
-      if (const auto light = environment.sample(u)) {
-        if (light->direction.dot(it.geometric_normal) > 0.0f) {
-          const Eigen::Vector3f wi = it.to_local(light->direction);
-          const Rgb f = bsdf.eval(it.properties, wo, wi);
-          if (f.maxCoeff() > 0.0f && !occluded(it.spawn_point(light->direction), light->direction, 1e30f)) {
-            const float w = power_heuristic(light->pdf, bsdf.pdf(it.properties, wo, wi));
-            add(throughput * f * light->radiance * (w / light->pdf), bounce + 1);
-          }
+    if (const auto light = environment.sample(light_start)) {
+      if (light->direction.dot(it.geometric_normal) > 0.0f) {
+        const Eigen::Vector3f wi = it.to_local(light->direction);
+        const Rgb f = bsdf.eval(it.properties, wo, wi);
+        if (f.maxCoeff() > 0.0f && !occluded(it.spawn_point(light->direction), light->direction, 1e30f)) {
+          const float w = power_heuristic(light->pdf, bsdf.pdf(it.properties, wo, wi));
+          add(throughput * f * light->radiance * (w / light->pdf), bounce + 1);
         }
       }
     }
     // Next-event estimation: each area light.
     for (const AreaLight& light : scene_.lights) {
-      const Eigen::Vector3f u = rng.next3();
+      const Eigen::Vector3f u = light_numbers.next3();
       const PreparedObject& emitter = scene_.objects[light.object];
       const auto pick = light.triangles.sample(u.x());
       const Eigen::Vector3i& tri = emitter.mesh->faces[pick.bin];
@@ -220,12 +238,7 @@ Rgb PathTracer::radiance(const Ray& camera_ray, const Hit& first_hit, SampleStre
       add(throughput * f * light.radiance * (w / light_pdf), bounce + 1);
     }
 
-    // Continue the path by sampling the BSDF.
-    const auto sample = bsdf.sample(it.properties, wo, rng.next3());
-    if (!sample) break;
-    const Eigen::Vector3f direction = it.to_world(sample->wi).normalized();
-    // Below the geometric surface (or not a number): the path ends rather than leak light.
-    if (!(direction.dot(it.geometric_normal) > 0.0f)) break;
+    if (!continues) break;
     throughput *= sample->weight;
     previous_pdf = sample->pdf;
     if (bounce + 1 >= options_.russian_roulette_from) {
@@ -234,6 +247,8 @@ Rgb PathTracer::radiance(const Ray& camera_ray, const Hit& first_hit, SampleStre
       throughput /= survive;
     }
     ray = Ray{it.spawn_point(direction), direction, 0.0f, 1e30f};
+    // The next vertex samples the environment only below the bounce limit.
+    if (bounce + 1 < options_.max_bounces) light_start = begin_light_sample(rng);
     hit = intersect(ray);
   }
   return radiance;

@@ -52,8 +52,17 @@ class PathTracer {
   // Traces `count` (≤ packet size) coherent rays with one Embree packet call.
   void intersect_packet(const Ray* rays, Hit* hits, int count, int packet_size) const;
 
-  // Radiance arriving along a camera ray whose first hit is already known.
-  Rgb radiance(const Ray& camera_ray, const Hit& first_hit, SampleStream& rng) const;
+  // Draws the numbers of the environment light sample that a path vertex takes first (a
+  // stream's next pair) and starts its table lookups, so that they overlap the traversal of
+  // the ray that finds the vertex.
+  EnvironmentLight::PendingSample begin_light_sample(SampleStream& rng) const {
+    return scene_.environment->begin_sample(rng.next2());
+  }
+
+  // Radiance arriving along a camera ray whose first hit is already known; `first_light` is
+  // begin_light_sample() of `rng`, called just before the camera ray was traced.
+  Rgb radiance(const Ray& camera_ray, const Hit& first_hit, SampleStream& rng,
+               const EnvironmentLight::PendingSample& first_light) const;
 
  private:
   bool occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction, float t_far) const;

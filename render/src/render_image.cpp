@@ -50,6 +50,7 @@ void render_pixel_colour(const PathTracer& tracer, const RayTable& rays, const C
   Ray batch_rays[16];
   Hit batch_hits[16];
   SampleStream batch_streams[16];
+  EnvironmentLight::PendingSample batch_lights[16];
   Rgb sum = Rgb::Zero();
   int used = 0;
   int s = 0;
@@ -62,6 +63,7 @@ void render_pixel_colour(const PathTracer& tracer, const RayTable& rays, const C
       const auto ray_camera = rays.ray(x, y, Eigen::Vector2d(u.x() - 0.5, u.y() - 0.5));
       if (!ray_camera) continue;
       batch_rays[count] = Ray{frame.centre, frame.rotation * *ray_camera, 0.0f, 1e30f};
+      batch_lights[count] = tracer.begin_light_sample(rng);
       batch_streams[count] = rng;
       ++count;
     }
@@ -72,7 +74,7 @@ void render_pixel_colour(const PathTracer& tracer, const RayTable& rays, const C
       tracer.intersect_packet(batch_rays, batch_hits, count, batch);
     }
     for (int k = 0; k < count; ++k) {
-      sum += tracer.radiance(batch_rays[k], batch_hits[k], batch_streams[k]);
+      sum += tracer.radiance(batch_rays[k], batch_hits[k], batch_streams[k], batch_lights[k]);
       ++used;
     }
   }
@@ -82,7 +84,8 @@ void render_pixel_colour(const PathTracer& tracer, const RayTable& rays, const C
     const Ray ray{frame.centre, frame.rotation * rays.centre_ray(x, y), 0.0f, 1e30f};
     SampleStream rng(seed, pixel, 0);
     rng.next2();
-    sum = tracer.radiance(ray, tracer.intersect(ray, RayKind::camera), rng);
+    const EnvironmentLight::PendingSample light = tracer.begin_light_sample(rng);
+    sum = tracer.radiance(ray, tracer.intersect(ray, RayKind::camera), rng, light);
     used = 1;
   }
   const Rgb mean = sum / static_cast<float>(used);

@@ -153,6 +153,72 @@ TEST(EnvironmentSampling, ImportanceSampledRadianceIntegralMatchesTheMapSum) {
   EXPECT_LT(error, 1e-3 * exact);
 }
 
+// The column search runs in blocks of 16 pixels (a per-block table, then one block of the row's
+// cdf) and may start before the ray that uses it is traced; both must still pick exactly the
+// pixel whose cdf interval holds the number, also in the partial last block of a width that is
+// not a multiple of 16 and next to very bright pixels at block edges.
+TEST(EnvironmentSampling, ColumnSearchPicksThePixelWhoseCdfIntervalHoldsTheNumber) {
+  const int width = 37;
+  const int height = 12;
+  auto image = std::make_shared<Image>(width, height);
+  SampleStream pattern(9, 9, 9);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      // Red sets the weight; green and blue name the pixel, so a sample's radiance tells where it landed.
+      float red = 0.05f * pattern.next();
+      if ((x == 15 || x == 16 || x == 31 || x == 36) && y % 3 == 1) red = 50.0f;
+      if (x == 0 && y == 5) red = 80.0f;
+      image->set_pixel(x, y, Rgb(red, 1e-3f * static_cast<float>(x + 1), 1e-3f * static_cast<float>(y + 1)));
+    }
+  }
+  const EnvironmentLight env(image, Eigen::Matrix3f::Identity(), 1.0f);
+  const std::vector<float>& weights = env.sampling_weights();
+  auto row_cdf = [&](int y) {
+    std::vector<double> cdf(width + 1, 0.0);
+    for (int x = 0; x < width; ++x) cdf[x + 1] = cdf[x] + weights[static_cast<std::size_t>(y) * width + x];
+    for (double& c : cdf) c /= cdf[width];
+    return cdf;
+  };
+  constexpr int kSamples = 200000;
+  constexpr double kBorder = 1e-5;  // numbers this close to a cdf step may round either way
+  int checked = 0;
+  int wrong_column = 0;
+  int pending_differs = 0;
+  int lookup_differs = 0;
+  for (int i = 0; i < kSamples; ++i) {
+    SampleStream rng(23, 0, static_cast<std::uint64_t>(i));
+    const Eigen::Vector2f u = rng.next2();
+    const auto direct = env.sample(u);
+    const auto pending = env.sample(env.begin_sample(u));
+    ASSERT_TRUE(direct.has_value());
+    ASSERT_TRUE(pending.has_value());
+    if (direct->direction != pending->direction || direct->pdf != pending->pdf ||
+        (direct->radiance != pending->radiance).any()) {
+      ++pending_differs;
+    }
+    const auto by_direction = env.evaluate(direct->direction);
+    const auto by_lookup = env.evaluate(env.locate(direct->direction));
+    if (by_direction.pdf != by_lookup.pdf || (by_direction.radiance != by_lookup.radiance).any()) ++lookup_differs;
+    const int x = static_cast<int>(std::lround(direct->radiance[1] * 1000.0f)) - 1;
+    const int y = static_cast<int>(std::lround(direct->radiance[2] * 1000.0f)) - 1;
+    ASSERT_GE(x, 0);
+    ASSERT_LT(x, width);
+    ASSERT_GE(y, 0);
+    ASSERT_LT(y, height);
+    const std::vector<double> cdf = row_cdf(y);
+    const double ux = u.x();
+    if (std::abs(ux - cdf[x]) < kBorder || std::abs(ux - cdf[x + 1]) < kBorder) continue;
+    ++checked;
+    if (!(cdf[x] <= ux && ux < cdf[x + 1])) ++wrong_column;
+  }
+  std::cout << "column search: " << wrong_column << " wrong of " << checked << " checked samples; " << pending_differs
+            << " begin_sample/sample and " << lookup_differs << " locate/evaluate differences\n";
+  EXPECT_GT(checked, kSamples * 99 / 100);
+  EXPECT_EQ(wrong_column, 0);
+  EXPECT_EQ(pending_differs, 0);
+  EXPECT_EQ(lookup_differs, 0);
+}
+
 TEST(EnvironmentSampling, RotationTurnsTheMap) {
   const auto image = workshop();
   const Eigen::Matrix3f r = Eigen::AngleAxisf(1.1f, Eigen::Vector3f::UnitZ()).matrix();

@@ -2,8 +2,9 @@
 // lit by an HDRI, seen through the TTool camera. Prints rays/s for single-ray and packet Embree
 // calls, sub-pixel ray costs and image render times, and writes the pictures.
 //
-//   ttool_render_bench <calibration.yml> <environment.hdr> <output-dir> [samples-per-pixel] [--render-only]
-// --render-only renders the 384 × 384 image once (for profilers).
+//   ttool_render_bench <calibration.yml> <environment.hdr> <output-dir> [samples-per-pixel] [--render-only | --environment-only]
+// --render-only renders the 384 × 384 image once (for profilers); --environment-only times the
+// environment light's sample() and evaluate() alone.
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 
@@ -20,6 +21,8 @@
 #include "ttool/core/camera_io.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/render/image_output.hpp"
+#include "ttool/render/environment.hpp"
+#include "ttool/render/image.hpp"
 #include "ttool/render/microfacet.hpp"
 #include "ttool/render/render.hpp"
 #include "ttool/render/shapes.hpp"
@@ -192,6 +195,56 @@ double rays_per_second(const tr::PathTracer& tracer, const RayBatch& batch, int 
   return batch.rays.size() / s;
 }
 
+// One thread, CPU time per call, random numbers (so the lookups land anywhere in the map, as
+// light samples from many surface points do): sample(u), evaluate(direction) of directions
+// drawn uniformly on the sphere, and sample() when begin_sample() was called some work earlier
+// (here: the previous iteration's evaluate), as the path tracer does before tracing a ray.
+void time_environment(const std::filesystem::path& hdri) {
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const tr::EnvironmentLight env(tr::load_image(hdri), Eigen::Matrix3f::Identity(), 1.0f);
+  const int n = 2000000;
+  std::vector<Eigen::Vector2f> numbers(n);
+  std::vector<Eigen::Vector3f> directions(n);
+  tr::SampleStream rng(11, 0, 0);
+  for (int i = 0; i < n; ++i) {
+    numbers[i] = rng.next2();
+    const float z = 2.0f * rng.next() - 1.0f;
+    const float phi = 2.0f * tr::kPi * rng.next();
+    const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    directions[i] = Eigen::Vector3f(r * std::cos(phi), r * std::sin(phi), z);
+  }
+  volatile float sink = 0.0f;
+  for (int repeat = 0; repeat < 2; ++repeat) {
+    const double sample_s = timing_of([&] {
+                              float sum = 0.0f;
+                              for (int i = 0; i < n; ++i) {
+                                if (const auto s = env.sample(numbers[i])) sum += s->pdf;
+                              }
+                              sink = sink + sum;
+                            }).cpu;
+    const double evaluate_s = timing_of([&] {
+                                float sum = 0.0f;
+                                for (int i = 0; i < n; ++i) sum += env.evaluate(directions[i]).pdf;
+                                sink = sink + sum;
+                              }).cpu;
+    const double overlapped_s = timing_of([&] {
+                                  float sum = 0.0f;
+                                  auto pending = env.begin_sample(numbers[0]);
+                                  for (int i = 0; i < n; ++i) {
+                                    const auto next = env.begin_sample(numbers[(i + 1) % n]);
+                                    sum += env.evaluate(directions[i]).pdf;
+                                    if (const auto s = env.sample(pending)) sum += s->pdf;
+                                    pending = next;
+                                  }
+                                  sink = sink + sum;
+                                }).cpu;
+    std::printf("environment %s (%dx%d), 1 thread: sample %.1f ns, evaluate %.1f ns, evaluate + sample begun one "
+                "evaluate earlier %.1f ns\n",
+                hdri.filename().string().c_str(), env.image().width, env.image().height, 1e9 * sample_s / n,
+                1e9 * evaluate_s / n, 1e9 * overlapped_s / n);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -213,6 +266,10 @@ int main(int argc, char** argv) {
     tr::RayTable* table_ptr = nullptr;
     const double table_s = seconds_of([&] { table_ptr = new tr::RayTable(camera); });
     std::unique_ptr<tr::RayTable> table(table_ptr);
+    if (argc > 5 && std::string(argv[5]) == "--environment-only") {
+      time_environment(hdri);
+      return 0;
+    }
     if (argc > 5 && std::string(argv[5]) == "--render-only") {
       const ttool::Camera square = camera.cropped(280, 0, 720, 720).scaled(384.0 / 720.0);
       tr::RenderOptions options;

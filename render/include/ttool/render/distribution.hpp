@@ -18,6 +18,7 @@ class Distribution1D {
   };
   Sample sample(float u) const;
   float pdf(float x) const;
+  float bin_density(int bin) const { return density_[bin]; }  // what pdf() returns inside the bin
   int size() const { return static_cast<int>(density_.size()); }
   double integral() const { return integral_; }  // mean weight
 

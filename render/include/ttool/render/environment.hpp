@@ -7,6 +7,7 @@
 // along +y. `world_from_env` turns that frame into the scene's world frame.
 #include <Eigen/Core>
 #include <cstdint>
+#include <cstddef>
 #include <memory>
 #include <optional>
 
@@ -41,21 +42,43 @@ class EnvironmentLight {
   // radiance() and pdf() of one direction, sharing the lookup.
   Sample evaluate(const Eigen::Vector3f& direction_world) const;
 
+  // The lookups are random and miss the cache, so a path tracer can start them early and let
+  // a ray's traversal hide the memory latency. Each pair gives exactly what the one-step call
+  // gives: sample(begin_sample(u)) == sample(u), evaluate(locate(d)) == evaluate(d).
+  struct PendingSample {
+    Eigen::Vector2f u;
+    Distribution1D::Sample row;
+    int block;  // the block of the row's cdf that holds u.x()
+  };
+  // Does the cached part of sample(u) and prefetches the rest.
+  PendingSample begin_sample(const Eigen::Vector2f& u) const;
+  std::optional<Sample> sample(const PendingSample& pending) const;
+  struct Lookup {
+    Eigen::Vector3f direction_world;
+    Eigen::Vector3f direction_env;
+    std::size_t texel;
+  };
+  // Finds the pixel `direction_world` falls in and prefetches its record.
+  Lookup locate(const Eigen::Vector3f& direction_world) const;
+  Sample evaluate(const Lookup& lookup) const;
+
   const Image& image() const { return *image_; }
   // The weights the sampling density is proportional to (width × height, row-major).
   const std::vector<float>& sampling_weights() const { return weights_; }
 
  private:
-  // Everything sampling and lookups need about one map pixel, together in one cache line.
-  struct Texel {
-    float cdf_end;  // the row's conditional cdf at the pixel's right edge
-    float density;  // the pixel's conditional density within its row (× width)
-    Rgb radiance;   // intensity already applied
-    int guide;      // the pixel holding u = x / width in the row's cdf
+  // What a lookup needs about one map pixel, 16 bytes, so that one cache line holds it.
+  struct alignas(16) Texel {
+    Rgb radiance;    // intensity already applied
+    float pdf_area;  // density per unit area of the (u, v) square: row density × column density
   };
-  const Texel& texel(int x, int y) const { return texels_.get()[static_cast<std::size_t>(y) * image_->width + x]; }
-  Eigen::Vector2i pixel_of(const Eigen::Vector2f& uv) const;
-  int sample_column(int row, float u) const;
+  static_assert(sizeof(Texel) == 16, "one Texel must stay 16 bytes");
+  // Every row's conditional cdf is searched in two steps: first its value at the end of each
+  // block of kBlock pixels (a small table that stays in cache), then one block of the full cdf
+  // (one cache line). The result is exactly the first pixel whose cdf exceeds u.
+  static constexpr int kBlock = 16;
+  std::size_t texel_index(const Eigen::Vector3f& d_env) const;
+  int row_block(int row, float u) const;
 
   std::shared_ptr<const Image> image_;
   Eigen::Matrix3f world_from_env_;
@@ -63,9 +86,15 @@ class EnvironmentLight {
   float intensity_;
   std::vector<float> weights_;
   struct FreeDeleter {
-    void operator()(Texel* p) const;
+    void operator()(void* p) const;
   };
-  std::unique_ptr<Texel[], FreeDeleter> texels_;
+  // One block (on 2 MB pages where the kernel allows: lookups land anywhere in the map) holding
+  // the Texels, then every pixel's cdf value at its right edge, then the per-block cdf ends.
+  std::unique_ptr<void, FreeDeleter> memory_;
+  const Texel* texels_ = nullptr;
+  const float* cdf_end_ = nullptr;    // width × height, row-major
+  const float* block_end_ = nullptr;  // blocks_per_row_ × height
+  int blocks_per_row_ = 0;
   Distribution1D rows_;  // marginal over rows
 };
 
