@@ -3,10 +3,14 @@
     blender -b --factory-startup --python-exit-code 2 -P ttool_cycles.py -- job.json out_dir
 
 The job (written by ttool::render::write_blender_job) lists scenes, each with its frames. Every
-frame is written as <out_dir>/<name>.exr (linear RGB, 32-bit float), and <out_dir>/cycles_log.json
+frame is written as <out_dir>/<name>.exr (linear RGB, 32-bit float); a frame with "labels" also
+gets <out_dir>/<name>_labels.exr (object index and depth through the pixel centres) and one
+<out_dir>/<name>_full<id>.exr per listed instance id (that object alone), both multilayer EXR.
+<out_dir>/cycles_log.json
 records when each scene was built and each frame rendered (Unix seconds), rewritten after every
 frame so a crash keeps the record of what finished. One Blender unit is one millimetre.
 """
+import array
 import json
 import os
 import sys
@@ -15,7 +19,8 @@ import time
 SCRIPT_START = time.time()
 
 import bpy  # noqa: E402  (imported after the clock starts: its import is part of start-up)
-from mathutils import Matrix  # noqa: E402
+from mathutils import Matrix, Vector  # noqa: E402
+from mathutils.bvhtree import BVHTree  # noqa: E402
 
 
 def fail(message):
@@ -46,8 +51,18 @@ def matrix(rows):
 
 # --- meshes ---------------------------------------------------------------------------------
 
+OBJ_CACHE = {}
+
+
 def read_obj(path):
-    """Our own OBJ subset (v, vn, f with v or v//vn): vertex order is kept exactly."""
+    """Our own OBJ subset (v, vn, f with v or v//vn): vertex order is kept exactly. Parsed once
+    per job: the frames of a recipe share their tool's mesh file."""
+    if path not in OBJ_CACHE:
+        OBJ_CACHE[path] = parse_obj(path)
+    return OBJ_CACHE[path]
+
+
+def parse_obj(path):
     vertices, normals, faces, corner_normals = [], [], [], []
     with open(path) as f:
         for line in f:
@@ -299,12 +314,122 @@ def place_camera(scene, camera_object, desc):
     scene.render.pixel_aspect_y = desc["pixel_aspect_y"]
 
 
+def render_multilayer(scene, path):
+    scene.render.filepath = path
+    bpy.ops.render.render(write_still=True)
+    if not os.path.exists(path):
+        fail("Cycles wrote no label image %s." % path)
+
+
+RAYS_CACHE = {}
+
+
+def read_rays(path, count):
+    if path not in RAYS_CACHE:
+        rays = array.array("f")
+        with open(path, "rb") as f:
+            rays.frombytes(f.read())
+        if sys.byteorder != "little":
+            rays.byteswap()
+        if len(rays) != 3 * count:
+            fail("%s holds %d floats, not %d; export the job again." % (path, len(rays), 3 * count))
+        RAYS_CACHE[path] = rays
+    return RAYS_CACHE[path]
+
+
+def world_triangles(objects):
+    """Every mesh object's triangles in world coordinates (mm), and the pass index of each."""
+    vertices, polygons, owners = [], [], []
+    for o in objects:
+        m = o.matrix_world
+        offset = len(vertices)
+        vertices.extend(m @ v.co for v in o.data.vertices)
+        for p in o.data.polygons:
+            polygons.append([offset + i for i in p.vertices])
+            owners.append(o.pass_index)
+    return vertices, polygons, owners
+
+
+def write_floats(path, values):
+    tmp = path + ".tmp"
+    data = array.array("f", values)
+    if sys.byteorder != "little":
+        data.byteswap()
+    with open(tmp, "wb") as f:
+        data.tofile(f)
+    os.replace(tmp, path)
+
+
+def cast_labels(scene, frame, out_dir):
+    """A distorted camera's labels, exactly along its pixel-centre rays (computed by ttool's
+    camera model): Blender's BVH ray cast, the nearest hit of any mesh for the object index and
+    depth, of the one object for its full silhouette."""
+    labels = frame["labels"]
+    width, height = labels["width"], labels["height"]
+    rays = read_rays(labels["rays"], width * height)
+    world_from_camera = matrix(labels["world_from_camera"])
+    origin = world_from_camera.to_translation()
+    rotation = world_from_camera.to_3x3()
+    meshes = [o for o in scene.collection.objects if o.type == "MESH"]
+    vertices, polygons, owners = world_triangles(meshes)
+    everything = BVHTree.FromPolygons(vertices, polygons, all_triangles=True)
+    directions = []
+    for i in range(width * height):
+        d = Vector((rays[3 * i], rays[3 * i + 1], rays[3 * i + 2]))
+        directions.append((rotation @ d, d.z) if d.length_squared > 0.0 else None)
+    out = []
+    for d in directions:
+        hit = everything.ray_cast(origin, d[0]) if d else (None, None, None, None)
+        if hit[0] is None:
+            out.extend((0.0, 0.0))
+        else:
+            out.extend((float(owners[hit[2]]), hit[3] * d[1]))
+    write_floats(os.path.join(out_dir, frame["name"] + "_labels.f32"), out)
+    for instance_id in labels["full_mask_ids"]:
+        v, p, _ = world_triangles([o for o in meshes if o.pass_index == instance_id])
+        tree = BVHTree.FromPolygons(v, p, all_triangles=True)
+        full = [1.0 if d and tree.ray_cast(origin, d[0])[0] is not None else 0.0 for d in directions]
+        write_floats(os.path.join(out_dir, "%s_full%d.f32" % (frame["name"], instance_id)), full)
+
+
+def render_labels(scene, camera_object, frame, out_dir):
+    """The object index and depth of the ray through each pixel centre: one sample, a box filter
+    of 0.01 pixel (Cycles' smallest) and no bounces, so a pixel is labelled by the surface its
+    centre sees, as ours. Then each labelled object's full silhouette, with every other object
+    hidden from camera rays."""
+    labels = frame["labels"]
+    if "rays" in labels:
+        cast_labels(scene, frame, out_dir)
+        return
+    c = scene.cycles
+    settings = scene.render.image_settings
+    saved = (c.samples, c.max_bounces, c.filter_width, settings.file_format, settings.color_mode)
+    c.samples = 1
+    c.max_bounces = 0
+    c.filter_width = 0.01
+    settings.file_format = "OPEN_EXR_MULTILAYER"
+    settings.color_mode = "RGB"
+    place_camera(scene, camera_object, labels["camera"])
+    render_multilayer(scene, os.path.join(out_dir, frame["name"] + "_labels.exr"))
+    meshes = [o for o in scene.collection.objects if o.type == "MESH"]
+    for instance_id in labels["full_mask_ids"]:
+        for o in meshes:
+            o.visible_camera = o.pass_index == instance_id
+        render_multilayer(scene, os.path.join(out_dir, "%s_full%d.exr" % (frame["name"], instance_id)))
+    for o in meshes:
+        o.visible_camera = True
+    c.samples, c.max_bounces, c.filter_width, settings.file_format, settings.color_mode = saved
+
+
 def build_scene(desc, job_dir, threads, index):
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
     scene.unit_settings.system = "METRIC"
     scene.unit_settings.scale_length = 0.001  # one unit is a millimetre
     configure_render(scene, desc["integrator"], threads)
+    view_layer = scene.view_layers[0]
+    view_layer.use_pass_object_index = True
+    view_layer.use_pass_z = True
     scene.world = make_world(desc["environment"])
     for i, obj in enumerate(desc["objects"]):
         name = "s%d_%s" % (index, obj["name"])
@@ -346,6 +471,8 @@ def main():
             end, cpu_end = time.time(), time.process_time()
             if not os.path.exists(path):
                 fail("Cycles wrote no image for frame '%s' (%s)." % (frame["name"], path))
+            if "labels" in frame:
+                render_labels(scene, camera_object, frame, out_dir)
             log["frames"].append({"name": frame["name"], "scene": s, "start": start, "end": end,
                                   "cpu_seconds": cpu_end - cpu_start})
             write_json_atomic(log_path, log)

@@ -14,6 +14,7 @@
 #include "ttool/core/error.hpp"
 #include "ttool/core/library.hpp"
 #include "ttool/core/progress.hpp"
+#include "ttool/render/blender_recipe.hpp"
 #include "ttool/render/dataset_writer.hpp"
 #include "ttool/render/recipe.hpp"
 #include "ttool/render/recipe_frame.hpp"
@@ -56,6 +57,8 @@ void register_render(CLI::App& app) {
     long long seed = -1;
     bool resume = false;
     int threads = 0;
+    std::string backend = "embree";
+    int blender_batch = 16;
   };
   auto o = std::make_shared<Options>();
   command->add_option("--recipe", o->recipe, "Scene recipe (recipes/render/{classifier,capture,sequence}.yaml)")->required();
@@ -69,11 +72,18 @@ void register_render(CLI::App& app) {
   command->add_flag("--resume", o->resume, "Skip images already complete in OUT (after a kill)");
   command->add_option("--threads", o->threads, "Worker threads (default: all cores); the output is the same for any")
       ->check(CLI::Range(1, 1024));
+  command->add_option("--backend", o->backend, "Renderer: embree (ours) or blender (Cycles, docs/blender-backend.md)")
+      ->check(CLI::IsMember({"embree", "blender"}))
+      ->capture_default_str();
+  command->add_option("--blender-batch", o->blender_batch, "Images per Blender process (--backend blender)")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   command->footer(
       "Examples:\n"
       "  ttool render --recipe recipes/render/classifier.yaml --library lib --out data/cls --count 2000\n"
       "  ttool render --recipe recipes/render/classifier.yaml --library lib --out data/cls --shard 1/4\n"
       "  ttool render --recipe recipes/render/sequence.yaml --library lib --out data/seq --resume\n"
+      "  ttool render --recipe recipes/render/capture.yaml --library lib --out data/cap --backend blender\n"
       "Images are a function of (recipe, seed, image index) only: shards into one OUT, a resumed run and\n"
       "any --threads give the same files as one uninterrupted run.");
   on_run(command, [o, count, seed] {
@@ -110,19 +120,31 @@ void register_render(CLI::App& app) {
       const render::FrameSlot slot = render::frame_slot(recipe, index);
       if (!o->resume || !writer.has_frame(slot.scene_id, slot.image_id)) todo.push_back(index);
     }
-    std::fprintf(stderr, "%s: %d images (%d–%d of %d, shard %d/%d), %zu to render, %d threads, %dx%d, %d spp\n",
+    std::fprintf(stderr, "%s: %d images (%d–%d of %d, shard %d/%d), %zu to render, %d threads, %dx%d, %d spp, %s\n",
                  recipe.name.c_str(), end - begin, begin, end - 1, recipe.count, shard.index, shard.count, todo.size(),
-                 threads, recipe.output_camera().width(), recipe.output_camera().height(), recipe.render.samples_per_pixel);
+                 threads, recipe.output_camera().width(), recipe.output_camera().height(), recipe.render.samples_per_pixel,
+                 o->backend.c_str());
     const auto start = std::chrono::steady_clock::now();
     {
       ProgressBar progress("render " + recipe.name, todo.size(), "img");
-      tbb::parallel_for(std::size_t{0}, todo.size(), [&](std::size_t i) {
-        const render::DatasetFrame frame = render::render_recipe_frame(recipe, inputs, todo[i]);
+      const auto write = [&](const render::DatasetFrame& frame) {
         // The photo first: the writer's record comes last, so a complete record means a complete frame.
         if (recipe.kind == render::RecipeKind::capture) write_capture_photo(recipe, frame, o->out);
         writer.write_frame(frame);
         progress.advance();
-      });
+      };
+      if (o->backend == "blender") {
+        render::BlenderRecipeOptions blender;
+        // Per shard, so that shards rendering into one OUT at once keep apart.
+        blender.work_dir = std::filesystem::path(o->out) / fmt::format(".blender_work_{}_of_{}", shard.index, shard.count);
+        blender.threads = threads;
+        blender.frames_per_process = o->blender_batch;
+        render::render_recipe_frames_blender(recipe, inputs, todo, blender, write);
+        std::filesystem::remove_all(blender.work_dir);
+      } else {
+        tbb::parallel_for(std::size_t{0}, todo.size(),
+                          [&](std::size_t i) { write(render::render_recipe_frame(recipe, inputs, todo[i])); });
+      }
       progress.finish();
     }
     if (recipe.kind == render::RecipeKind::capture) write_capture_ground_truth(recipe, inputs, shard_indices, o->out);

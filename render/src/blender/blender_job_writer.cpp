@@ -88,12 +88,45 @@ void check_frame_name(const std::string& name) {
   }
 }
 
+nlohmann::json camera_json(const Camera& camera, const Eigen::Isometry3d& world_from_camera) {
+  const BlenderCamera cam = blender_camera(camera, world_from_camera);
+  return {{"width", cam.width},
+          {"height", cam.height},
+          {"sensor_width_mm", cam.sensor_width_mm},
+          {"lens_mm", cam.lens_mm},
+          {"shift_x", cam.shift_x},
+          {"shift_y", cam.shift_y},
+          {"pixel_aspect_x", cam.pixel_aspect_x},
+          {"pixel_aspect_y", cam.pixel_aspect_y},
+          {"matrix_world", matrix_json(cam.matrix_world)},
+          {"opencv",
+           {{"fx", camera.fx()},
+            {"fy", camera.fy()},
+            {"cx", camera.cx()},
+            {"cy", camera.cy()},
+            {"world_from_camera", matrix_json(world_from_camera.matrix())}}}};
+}
+
+// Recipe frames share their tool meshes (one shared_ptr per tool): written once per job, as
+// the OBJ depends only on the mesh and how it is shaded.
+struct MeshKey {
+  const TriangleMesh* mesh;
+  bool smooth;
+  float crease_angle_deg;
+  Eigen::Vector3d fallback_brush_axis;
+  bool operator==(const MeshKey& o) const {
+    return mesh == o.mesh && smooth == o.smooth && crease_angle_deg == o.crease_angle_deg &&
+           fallback_brush_axis == o.fallback_brush_axis;
+  }
+};
+
 }  // namespace
 
 std::filesystem::path write_blender_job(const BlenderJob& job, const std::filesystem::path& job_dir) {
   std::filesystem::create_directories(job_dir / "meshes");
   const std::filesystem::path dir = std::filesystem::absolute(job_dir).lexically_normal();
   nlohmann::json scenes = nlohmann::json::array();
+  std::vector<std::pair<MeshKey, std::string>> written_meshes;
   for (std::size_t s = 0; s < job.scenes.size(); ++s) {
     const BlenderSceneJob& scene_job = job.scenes[s];
     const RenderOptions& o = scene_job.options;
@@ -104,9 +137,18 @@ std::filesystem::path write_blender_job(const BlenderJob& job, const std::filesy
       if (!object.mesh || object.mesh->faces.empty()) {
         throw Error("scene object " + std::to_string(i) + " has no mesh; give every object a triangle mesh.");
       }
-      const std::string stem = "meshes/s" + std::to_string(s) + "_o" + std::to_string(i);
-      write_file_atomic(dir / (stem + ".obj"), obj_text(*object.mesh, object));
-      write_file_atomic(dir / (stem + ".brush"), brush_text(*object.mesh, object));
+      const MeshKey key{object.mesh.get(), object.normals == ShadingNormals::smooth, object.crease_angle_deg,
+                        object.fallback_brush_axis};
+      std::string stem;
+      for (const auto& [k, written] : written_meshes) {
+        if (k == key) stem = written;
+      }
+      if (stem.empty()) {
+        stem = "meshes/s" + std::to_string(s) + "_o" + std::to_string(i);
+        write_file_atomic(dir / (stem + ".obj"), obj_text(*object.mesh, object));
+        write_file_atomic(dir / (stem + ".brush"), brush_text(*object.mesh, object));
+        written_meshes.emplace_back(key, stem);
+      }
       objects.push_back({{"name", "object_" + std::to_string(i)},
                          {"mesh", stem + ".obj"},
                          {"brush", stem + ".brush"},
@@ -129,26 +171,21 @@ std::filesystem::path write_blender_job(const BlenderJob& job, const std::filesy
       if (frame.samples_per_pixel < 1) {
         throw Error("Blender frame '" + frame.name + "' needs at least 1 sample per pixel.");
       }
-      const BlenderCamera cam = blender_camera(frame.camera, frame.world_from_camera);
-      frames.push_back({{"name", frame.name},
-                        {"seed", frame.seed},
-                        {"samples", frame.samples_per_pixel},
-                        {"camera",
-                         {{"width", cam.width},
-                          {"height", cam.height},
-                          {"sensor_width_mm", cam.sensor_width_mm},
-                          {"lens_mm", cam.lens_mm},
-                          {"shift_x", cam.shift_x},
-                          {"shift_y", cam.shift_y},
-                          {"pixel_aspect_x", cam.pixel_aspect_x},
-                          {"pixel_aspect_y", cam.pixel_aspect_y},
-                          {"matrix_world", matrix_json(cam.matrix_world)},
-                          {"opencv",
-                           {{"fx", frame.camera.fx()},
-                            {"fy", frame.camera.fy()},
-                            {"cx", frame.camera.cx()},
-                            {"cy", frame.camera.cy()},
-                            {"world_from_camera", matrix_json(frame.world_from_camera.matrix())}}}}}});
+      nlohmann::json frame_json = {{"name", frame.name},
+                                   {"seed", frame.seed},
+                                   {"samples", frame.samples_per_pixel},
+                                   {"camera", camera_json(frame.camera, frame.world_from_camera)}};
+      if (frame.labels && frame.labels->rays.empty()) {
+        frame_json["labels"] = {{"camera", camera_json(frame.labels->camera, frame.world_from_camera)},
+                                {"full_mask_ids", frame.labels->full_mask_ids}};
+      } else if (frame.labels) {
+        frame_json["labels"] = {{"rays", std::filesystem::absolute(frame.labels->rays).lexically_normal().string()},
+                                {"width", frame.labels->rays_width},
+                                {"height", frame.labels->rays_height},
+                                {"world_from_camera", matrix_json(frame.world_from_camera.matrix())},
+                                {"full_mask_ids", frame.labels->full_mask_ids}};
+      }
+      frames.push_back(frame_json);
     }
     scenes.push_back({{"objects", objects},
                       {"environment", environment_json(scene_job.scene.environment, s, dir)},

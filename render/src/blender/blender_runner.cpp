@@ -83,6 +83,12 @@ std::filesystem::path find_blender() {
 }
 
 BlenderRunReport run_blender(const std::filesystem::path& job_json, const std::filesystem::path& out_dir) {
+  BlenderRunReport report = run_blender_until_failure(job_json, out_dir);
+  if (!report.failure.empty()) throw Error(report.failure);
+  return report;
+}
+
+BlenderRunReport run_blender_until_failure(const std::filesystem::path& job_json, const std::filesystem::path& out_dir) {
   const std::filesystem::path blender = find_blender();
   const std::filesystem::path script = cycles_script_path();
   std::filesystem::create_directories(out_dir);
@@ -123,7 +129,7 @@ BlenderRunReport run_blender(const std::filesystem::path& job_json, const std::f
     const std::string stopped_at = finished < names.size() ? "frame '" + names[finished] + "'" : "the end of the job";
     const std::string how = WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
                                               : "signal " + std::to_string(WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-    throw Error("Blender stopped (" + how + ") at " + stopped_at + " of " + job_json.string() + "; the " +
+    report.failure = ("Blender stopped (" + how + ") at " + stopped_at + " of " + job_json.string() + "; the " +
                 std::to_string(finished) + " frames before it are in " + out_dir.string() + ", and " +
                 report.log.string() + " says why.");
   }

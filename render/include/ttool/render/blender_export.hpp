@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,14 +18,29 @@
 
 namespace ttool::render {
 
+// The labels of a frame, through the ray of each pixel centre: the object index and depth
+// (<out_dir>/<name>_labels.*), and for each id of `full_mask_ids` the object index with only that
+// object visible (<out_dir>/<name>_full<id>.*), docs/formats/blender-job.md. Either Cycles' own
+// passes on the pinhole `camera` (multilayer EXR; exact for a pinhole camera), or, when `rays`
+// is set, Blender BVH ray casts along the unit camera-frame rays of that file (width × height
+// × 3 float32, little-endian, row-major; (0, 0, 0) for no ray), written as raw float32 files.
+struct BlenderLabelPass {
+  Camera camera = Camera::pinhole(1, 1, 1.0, 1.0, 0.0, 0.0);  // pinhole; unused with `rays`
+  std::vector<std::uint16_t> full_mask_ids;
+  std::filesystem::path rays;
+  int rays_width = 0;
+  int rays_height = 0;
+};
+
 // One image: the camera, where it is, and the sampling. Written to <out_dir>/<name>.exr as
 // linear RGB float.
 struct BlenderFrame {
   std::string name;  // file stem: letters, digits, '_', '-' and '.'
-  Camera camera = Camera::pinhole(64, 64, 64.0, 64.0, 31.5, 31.5);  // pinhole only (for now)
+  Camera camera = Camera::pinhole(64, 64, 64.0, 64.0, 31.5, 31.5);  // pinhole: Cycles' own camera
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();  // OpenCV camera axes
   std::uint64_t seed = 0;
   int samples_per_pixel = 64;
+  std::optional<BlenderLabelPass> labels;
 };
 
 // A static scene and the frames rendered of it. `options` gives the light paths: max_bounces,
@@ -94,6 +110,9 @@ struct BlenderFrameResult {
 };
 
 struct BlenderRunReport {
+  // Empty when every frame finished; else why Blender stopped, naming the frame (the message
+  // run_blender throws).
+  std::string failure;
   double process_seconds = 0.0;  // launch to exit
   // Launch until the first frame starts rendering: Blender's start-up, the script's imports
   // and building the first scene.
@@ -107,5 +126,8 @@ struct BlenderRunReport {
 // and reads the script's timing log (<out_dir>/cycles_log.json). Frames finished before a crash
 // stay on disk; a crash throws ttool::Error naming the frame it stopped at and the log.
 BlenderRunReport run_blender(const std::filesystem::path& job_json, const std::filesystem::path& out_dir);
+// The same, but a crash is reported in BlenderRunReport::failure instead of thrown, so the
+// caller can keep the frames that finished. A Blender that cannot be found or started still throws.
+BlenderRunReport run_blender_until_failure(const std::filesystem::path& job_json, const std::filesystem::path& out_dir);
 
 }  // namespace ttool::render

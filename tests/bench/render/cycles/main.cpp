@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bench_scene.hpp"
+#include "dataset_backends.hpp"
 #include "image_error.hpp"
 #include "ray_rates.hpp"
 #include "ttool/core/error.hpp"
@@ -140,7 +141,23 @@ int main(int argc, char** argv) {
   app.add_option("--bounces", max_bounces, "maximum path length, both renderers")->check(CLI::Range(1, 64));
   app.add_option("--clamp", clamp, "indirect clamp (sum of RGB, as Cycles), both renderers; 0 = off");
   app.add_flag("--skip-blender", skip_blender, "measure our renderer only");
+  tb::DatasetBenchOptions dataset;
+  app.add_option("--dataset-recipe", dataset.recipe,
+                 "instead: both backends' dataset path (ttool render --backend) on this recipe's frames")
+      ->check(CLI::ExistingFile);
+  app.add_option("--dataset-library", dataset.library, "tool library of --dataset-recipe");
+  app.add_option("--dataset-tool", dataset.tool, "render only this tool of the library");
+  app.add_option("--dataset-count", dataset.count, "images of --dataset-recipe")->check(CLI::Range(1, 10000));
+  app.add_option("--dataset-spp", dataset.spp, "samples per pixel of the measured run")->check(CLI::Range(1, 65536));
+  app.add_option("--dataset-reference-spp", dataset.reference_spp, "samples per pixel of the references")
+      ->check(CLI::Range(1, 65536));
   CLI11_PARSE(app, argc, argv);
+  if (!dataset.recipe.empty()) {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);
+    dataset.size = app.count("--size") ? size : 192;
+    dataset.out_dir = out_dir;
+    return tb::run_dataset_backends(dataset);
+  }
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows as it happens, also into a file
   if (quick && app.count("--size") == 0) size = 192;
   if (spp_list.empty()) spp_list = quick ? std::vector<int>{4, 16, 64} : std::vector<int>{4, 16, 64, 256};
