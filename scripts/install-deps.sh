@@ -12,6 +12,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev libopenmesh-dev
   libssl-dev
   colmap blender
+  python3-torch python3-torchvision
   chromium
 )
 

@@ -23,6 +23,8 @@ void register_scale(CLI::App& app);
 void register_mesh(CLI::App& app);
 void register_render(CLI::App& app);
 void register_track(CLI::App& app);
+void register_train(CLI::App& app);
+void register_classify(CLI::App& app);
 
 // `ttool library ...` subcommands, one file each.
 void register_library_index_commands(CLI::App& library);     // list, show, validate, export-ttool

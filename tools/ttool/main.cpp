@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
   register_mesh(app);
   register_render(app);
   register_track(app);
+  register_train(app);
+  register_classify(app);
 
   try {
     app.parse(argc, argv);

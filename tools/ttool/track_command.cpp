@@ -14,8 +14,10 @@
 #include "ttool/core/error.hpp"
 #include "ttool/core/library.hpp"
 #include "ttool/core/pose_formats.hpp"
+#include "ttool/track/classifier.hpp"
 #include "ttool/track/frame_io.hpp"
 #include "ttool/track/library_tracker_model.hpp"
+#include "ttool/track/size_settling.hpp"
 #include "ttool/track/tracker.hpp"
 
 namespace ttool::cli {
@@ -25,6 +27,7 @@ namespace {
 struct TrackOptions {
   std::string library;
   std::string tool;
+  std::string classifier;
   std::string camera;
   std::string input;
   std::string init;
@@ -73,27 +76,49 @@ std::string pose_line(int frame, const track::FrameResult& r) {
   return j.dump() + "\n";
 }
 
+void print_ranking(const char* title, const std::vector<track::RankedTool>& ranking) {
+  std::printf("%s", title);
+  for (std::size_t i = 0; i < std::min<std::size_t>(3, ranking.size()); ++i)
+    std::printf(" %s %.3f%s", ranking[i].tool_id.c_str(), ranking[i].probability, i + 1 < std::min<std::size_t>(3, ranking.size()) ? "," : "\n");
+}
+
+// Without --tool, the first frame is classified and the size settled by the contour fit (issue 8).
+std::string choose_tool(const TrackOptions& o, const ToolLibrary& library, const Camera& camera, const Pose& initial,
+                        const cv::Mat& first_frame) {
+  const track::ToolClassifier classifier = track::ToolClassifier::load(o.classifier);
+  const track::SettledRanking settled = track::settle_size(classifier.rank(first_frame), library, camera, initial, first_frame);
+  print_ranking("classifier:", settled.classifier);
+  print_ranking("classifier plus fit:", settled.with_fit);
+  return settled.with_fit.front().tool_id;
+}
+
 int run_track(const TrackOptions& o) {
   const ToolLibrary library = ToolLibrary::open(o.library);
+  if (o.tool.empty() && o.classifier.empty())
+    throw Error("neither --tool nor --classifier is given; name the tool, or give a model of `ttool train` to classify the first frame.");
   // The small files first, so a typo in one of them is reported before the model is loaded.
   const Camera camera = read_opencv_camera_yaml(o.camera);
   const Pose initial = read_initial_pose(o.init, o.init_units);
-  track::ViewpointModel model = track::load_tracker_model(library, o.tool);
+  std::optional<track::ViewpointModel> model;
+  if (!o.tool.empty()) model = track::load_tracker_model(library, o.tool);
+  track::FrameSource source(o.input);
+  cv::Mat bgr;
+  const bool has_first = source.next(bgr);
+  if (!has_first) throw Error("--input " + o.input + " has no frames; give a video or folder with at least one frame.");
+  if (!model) model = track::load_tracker_model(library, choose_tool(o, library, camera, initial, bgr));
   track::TrackerConfig config;
   config.reset_below = o.reset_below;
   config.freeze_below = o.freeze_below;
-  track::Tracker tracker(std::move(model), camera, initial, config);
+  track::Tracker tracker(std::move(*model), camera, initial, config);
 
-  track::FrameSource source(o.input);
   std::optional<track::OverlayWriter> overlay;
   if (!o.overlay.empty()) overlay.emplace(o.overlay, source.fps(), cv::Size(camera.width(), camera.height()));
 
   std::string poses, ttool_poses;
   int frame = 0, tracked = 0;
   double total_ms = 0.0;
-  cv::Mat bgr;
   track::FrameResult last;
-  while (source.next(bgr)) {
+  for (bool more = has_first; more; more = source.next(bgr)) {
     const auto t0 = std::chrono::steady_clock::now();
     const track::FrameResult r = tracker.process(bgr);
     last = r;
@@ -104,7 +129,6 @@ int run_track(const TrackOptions& o) {
     if (overlay) overlay->write(track::draw_overlay(bgr, tracker.projected_contour(), r));
     ++frame;
   }
-  if (frame == 0) throw Error("--input " + o.input + " has no frames; give a video or folder with at least one frame.");
   if (!o.out.empty()) write_file_atomic(o.out, poses);
   if (!o.export_ttool.empty()) write_file_atomic(o.export_ttool, ttool_poses);
   std::printf("%d frames, %d tracked, %.2f ms per frame; final status %s, score %.3f\n", frame, tracked, total_ms / frame,
@@ -118,7 +142,8 @@ void register_track(CLI::App& app) {
   auto options = std::make_shared<TrackOptions>();
   CLI::App* cmd = app.add_subcommand("track", "Track a library tool in a video from the onboard camera");
   cmd->add_option("--library", options->library, "Tool library folder")->required();
-  cmd->add_option("--tool", options->tool, "Tool id (prepare it first with `ttool library prepare-tracker ID`)")->required();
+  cmd->add_option("--tool", options->tool, "Tool id (prepare it first with `ttool library prepare-tracker ID`)");
+  cmd->add_option("--classifier", options->classifier, "Without --tool: a model of `ttool train`; the first frame picks the tool");
   cmd->add_option("--camera", options->camera, "OpenCV YAML calibration of the camera (e.g. TTool's calibration_orange_A)")->required();
   cmd->add_option("--input", options->input, "Video file or folder of frames, as the camera recorded them (not undistorted)")->required();
   cmd->add_option("--init", options->init, "Initial pose T_cm: TTool 4x4 text, or BOP-style JSON (mm)")->required();

@@ -1,0 +1,252 @@
+// Classifier benchmark (issue 8). Renders a training set (train_set.yaml: 7 of the 10 HDR maps)
+// and an evaluation set (eval_set.yaml: another seed, the other 3 maps, wider lighting) with
+// `ttool render`, trains with `ttool train`, then measures on the evaluation set: top-1/top-3,
+// the confusion matrix, inference ms per frame on one thread, and the size accuracy inside the
+// typologies with two sizes, classifier alone against classifier plus the contour fit. Ends with
+// the prediction on the real onboard frame. Every stage is cached (--resume, an existing model).
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "bench_machine.hpp"
+#include "ttool/core/atomic_file.hpp"
+#include "ttool/core/camera.hpp"
+#include "ttool/core/camera_io.hpp"
+#include "ttool/core/error.hpp"
+#include "ttool/core/library.hpp"
+#include "ttool/track/classifier.hpp"
+#include "ttool/track/size_settling.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace ttool;
+
+struct Options {
+  std::string library;
+  int train_count = 5500;
+  int eval_count = 1100;
+  int epochs = 15;
+  int size = 96;
+  int threads = 2;
+  int refine_frames = 0;  // 0: every multi-size evaluation image
+  std::string real_data;
+  std::string ttool = TTOOL_EXE;
+};
+
+void run(const std::string& command) {
+  std::printf("$ %s\n", command.c_str());
+  std::fflush(stdout);
+  if (std::system(command.c_str()) != 0) throw Error("the command above failed; fix what it printed and run the benchmark again.");
+}
+
+// The 10 HDR maps of the real data, sorted: the first 7 light the training set, the last 3 the
+// evaluation set, through folders of links the recipes name with ${TTOOL_CLS_HDRI_*}.
+void split_hdri(const fs::path& real, const fs::path& cache) {
+  std::vector<fs::path> maps;
+  for (const auto& e : fs::directory_iterator(real / "hdri"))
+    if (e.path().extension() == ".hdr" || e.path().extension() == ".exr") maps.push_back(e.path());
+  std::sort(maps.begin(), maps.end());
+  if (maps.size() < 4) throw Error((real / "hdri").string() + " has fewer than 4 HDR maps; the benchmark needs the real data's 10.");
+  const std::size_t train = maps.size() * 7 / 10;
+  for (const char* name : {"hdri_train", "hdri_eval"}) fs::create_directories(cache / name);
+  for (std::size_t i = 0; i < maps.size(); ++i) {
+    const fs::path link = cache / (i < train ? "hdri_train" : "hdri_eval") / maps[i].filename();
+    if (!fs::exists(link)) fs::create_symlink(maps[i], link);
+  }
+  setenv("TTOOL_CLS_HDRI_TRAIN", (cache / "hdri_train").c_str(), 1);
+  setenv("TTOOL_CLS_HDRI_EVAL", (cache / "hdri_eval").c_str(), 1);
+  setenv("TTOOL_REAL_DATA", real.c_str(), 1);
+}
+
+struct Sample {
+  fs::path image;
+  std::string truth;
+};
+
+std::vector<Sample> eval_samples(const fs::path& set) {
+  std::vector<Sample> out;
+  for (const char* split : {"train", "val"}) {
+    const fs::path dir = set / "classify" / split;
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& c : fs::directory_iterator(dir))
+      for (const auto& f : fs::directory_iterator(c.path())) out.push_back({f.path(), c.path().filename().string()});
+  }
+  std::sort(out.begin(), out.end(), [](const Sample& a, const Sample& b) { return a.image < b.image; });
+  return out;
+}
+
+// The TTool camera as the classifier recipes render through it: the centre 720x720, resized.
+Camera classifier_camera(const fs::path& real, int side) {
+  const fs::path file = real / "ttool/calibration_orange_A_1280_720_r.yml";
+  const Camera full = fs::exists(file) ? read_opencv_camera_yaml(file)
+                                       : Camera::radial_tangential(1280, 720, 561.79718862595769, 561.46049053435411, 643.49424059711373,
+                                                                   344.30617832682464,
+                                                                   {-0.24776321654659408, 0.074589742789025762, 0.00020010415733276928,
+                                                                    0.00023476155179987635, -0.010510058960990047});
+  return full.cropped(280, 0, 720, 720).resized(side, side);
+}
+
+// The recipes' nominal mount (classifier.mount): the bit's chuck end at (0, 75, 25) mm in the
+// camera frame, its axis pitched 13° up the image. This is the initial pose a user sets once for
+// the power tool; the per-image jitter and spin of the renderer are not known to it.
+Pose nominal_mount_pose() {
+  const double pitch = 13.0 * M_PI / 180.0;
+  const Eigen::Vector3d z(0.0, -std::sin(pitch), std::cos(pitch));
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(z).normalized();
+  Eigen::Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  return make_pose(R, Eigen::Vector3d(0.0, 75.0, 25.0), "the nominal mount");
+}
+
+void print_confusion(const std::vector<std::string>& labels, const std::map<std::string, std::map<std::string, int>>& confusion) {
+  std::printf("confusion (rows: truth, columns: prediction, in labels.txt order)\n");
+  for (std::size_t r = 0; r < labels.size(); ++r) {
+    std::printf("  %2zu %-32s", r + 1, labels[r].c_str());
+    for (const auto& c : labels) {
+      const auto row = confusion.find(labels[r]);
+      const int n = row == confusion.end() || !row->second.count(c) ? 0 : row->second.at(c);
+      std::printf(" %4d", n);
+    }
+    std::printf("\n");
+  }
+}
+
+int run_benchmark(const Options& o) {
+  std::printf("machine: %s\n", bench::machine_description().c_str());
+  const fs::path real = o.real_data.empty() ? fs::path(TTOOL_SOURCE_DIR) / "../shared/data" : fs::path(o.real_data);
+  if (!fs::is_directory(real / "hdri")) throw Error("--real-data " + real.string() + " has no hdri/; give the shared real data folder.");
+  const fs::path cache = TTOOL_BENCH_CACHE;
+  fs::create_directories(cache);
+  split_hdri(real, cache);
+  const std::string exe = o.ttool;
+  const std::string bench_dir = std::string(TTOOL_SOURCE_DIR) + "/tests/bench/classify/";
+
+  // 1. Render (resumable).
+  const auto t_render = std::chrono::steady_clock::now();
+  run(exe + " render --recipe " + bench_dir + "train_set.yaml --library " + o.library + " --out " + (cache / "train").string() +
+      " --count " + std::to_string(o.train_count) + " --threads " + std::to_string(o.threads) + " --resume");
+  run(exe + " render --recipe " + bench_dir + "eval_set.yaml --library " + o.library + " --out " + (cache / "eval").string() +
+      " --count " + std::to_string(o.eval_count) + " --threads " + std::to_string(o.threads) + " --resume");
+  std::printf("render (this run, cached frames skipped): %.0f s\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count());
+
+  // 2. Train (kept when the model of this count and epoch number exists).
+  const fs::path model = cache / ("model_" + std::to_string(o.train_count) + "_e" + std::to_string(o.epochs) + "_s" +
+                                  std::to_string(o.size));
+  if (!fs::is_regular_file(model / "model.onnx"))
+    run(exe + " train --data " + (cache / "train").string() + " --library " + o.library + " --out " + model.string() +
+        " --epochs " + std::to_string(o.epochs) + " --size " + std::to_string(o.size) + " --threads " + std::to_string(o.threads));
+  const nlohmann::json report = nlohmann::json::parse(read_file(model / "per_class_accuracy.json"));
+  std::printf("training: %d images (%d validation, split by scene), %d epochs, %.0f s; validation top-1 %.2f%%\n",
+              report["train_images"].get<int>(), report["val_images"].get<int>(), o.epochs,
+              report["training_seconds"].get<double>(), 100.0 * report["top1"].get<double>());
+
+  // 3. The evaluation set through the C++ runtime, on one thread.
+  cv::setNumThreads(1);
+  const track::ToolClassifier classifier = track::ToolClassifier::load(model);
+  const ToolLibrary library = ToolLibrary::open(o.library);
+  const std::vector<Sample> samples = eval_samples(cache / "eval");
+  if (samples.empty()) throw Error((cache / "eval").string() + " has no classify/ images; render the evaluation set again.");
+  std::map<std::string, std::map<std::string, int>> confusion;
+  std::vector<std::vector<track::RankedTool>> rankings;
+  int top1 = 0, top3 = 0;
+  double ms = 0.0;
+  for (const Sample& s : samples) {
+    const cv::Mat bgr = cv::imread(s.image.string(), cv::IMREAD_COLOR);
+    const auto t0 = std::chrono::steady_clock::now();
+    auto ranked = classifier.rank(bgr);
+    ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    top1 += ranked[0].tool_id == s.truth;
+    for (int k = 0; k < 3 && k < static_cast<int>(ranked.size()); ++k) top3 += ranked[k].tool_id == s.truth;
+    ++confusion[s.truth][ranked[0].tool_id];
+    rankings.push_back(std::move(ranked));
+  }
+  const double n = static_cast<double>(samples.size());
+  std::printf("evaluation set: %zu images; top-1 %.2f%%, top-3 %.2f%%; inference %.2f ms per frame (one thread, %dx%d, preprocessing included)\n",
+              samples.size(), 100.0 * top1 / n, 100.0 * top3 / n, ms / n, classifier.input_size(), classifier.input_size());
+  print_confusion(classifier.labels(), confusion);
+
+  // 4. Size inside the typologies with two or more sizes: classifier alone vs plus the fit. The
+  // tracker runs on the image upscaled to 384x384 (the paper's classifier input) through the
+  // matching camera: its segment lengths are in pixels and were tuned for frames of that scale.
+  std::map<std::string, int> typology_sizes;
+  for (const auto& e : library.list()) ++typology_sizes[e.typology];
+  std::set<std::string> multi;
+  for (const auto& e : library.list())
+    if (typology_sizes[e.typology] > 1) multi.insert(e.id);
+  for (const std::string& id : multi)
+    if (!fs::exists(library.tool_dir(id) / "tracker_model.bin"))
+      run(exe + " library prepare-tracker " + id + " --library " + o.library);
+  const Camera camera = classifier_camera(real, 384);
+  const Pose initial = nominal_mount_pose();
+  int considered = 0, alone_right = 0, fit_right = 0, typology_right = 0, refined = 0;
+  double fit_ms = 0.0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (!multi.count(samples[i].truth)) continue;
+    if (o.refine_frames > 0 && considered >= o.refine_frames) break;
+    ++considered;
+    const std::string truth_typology = library.get(samples[i].truth).typology;
+    if (library.get(rankings[i][0].tool_id).typology != truth_typology) continue;
+    ++typology_right;
+    alone_right += rankings[i][0].tool_id == samples[i].truth;
+    cv::Mat bgr = cv::imread(samples[i].image.string(), cv::IMREAD_COLOR), big;
+    cv::resize(bgr, big, cv::Size(384, 384), 0, 0, cv::INTER_LINEAR);
+    const auto t0 = std::chrono::steady_clock::now();
+    const track::SettledRanking s = track::settle_size(rankings[i], library, camera, initial, big);
+    fit_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    refined += !s.candidates.empty();
+    fit_right += s.with_fit.front().tool_id == samples[i].truth;
+  }
+  std::printf("size inside the typology (%zu tools in multi-size typologies; %d images, %d with the right typology first, %d refined):\n",
+              multi.size(), considered, typology_right, refined);
+  if (typology_right > 0)
+    std::printf("  classifier alone %.2f%%, classifier plus fit %.2f%%; fit %.0f ms per refined image\n",
+                100.0 * alone_right / typology_right, 100.0 * fit_right / typology_right, refined ? fit_ms / refined : 0.0);
+
+  // 5. The real onboard frame.
+  const fs::path onboard = real / "ttool/onboard_frame_1280x720.png";
+  if (fs::exists(onboard)) {
+    const auto ranked = classifier.rank(cv::imread(onboard.string(), cv::IMREAD_COLOR));
+    std::printf("real onboard frame %s:\n", onboard.c_str());
+    for (int k = 0; k < 5 && k < static_cast<int>(ranked.size()); ++k)
+      std::printf("  %d  %-36s %.4f\n", k + 1, ranked[k].tool_id.c_str(), ranked[k].probability);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Classifier benchmark (issue 8): render, train, evaluate, settle the size."};
+  app.add_option("--library", o.library, "Library with the 11 catalogue tools (writable: tracker models are prepared in it)")->required();
+  app.add_option("--train-count", o.train_count, "Training renders (tools take turns)")->capture_default_str();
+  app.add_option("--eval-count", o.eval_count, "Evaluation renders")->capture_default_str();
+  app.add_option("--epochs", o.epochs, "Training epochs")->capture_default_str();
+  app.add_option("--size", o.size, "Network input side, px")->capture_default_str();
+  app.add_option("--threads", o.threads, "Render and training threads")->capture_default_str();
+  app.add_option("--refine-frames", o.refine_frames, "Refine at most this many evaluation images (0: all)")->capture_default_str();
+  app.add_option("--ttool", o.ttool, "The ttool executable (default: this build's)")->capture_default_str();
+  app.add_option("--real-data", o.real_data, "The shared real data (default: ../shared/data beside the repository)");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return run_benchmark(o);
+  } catch (const ttool::Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

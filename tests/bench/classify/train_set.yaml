@@ -1,0 +1,67 @@
+# Classifier benchmark, training set: recipes/render/classifier.yaml at 96x96, 4 spp, lit by the HDR maps in ${TTOOL_CLS_HDRI_TRAIN} (7 of the 10 real maps).
+format_version: 1
+kind: classifier
+name: classify_bench_train
+seed: 101
+count: 1000
+tools: all
+camera:
+  # TTool's onboard camera (ibois-epfl/TTool assets/, GPL-3.0). Without TTOOL_REAL_DATA the inline
+  # copy of the same intrinsics below is used.
+  calibration: ${TTOOL_REAL_DATA}/ttool/calibration_orange_A_1280_720_r.yml
+  inline:
+    model: radtan
+    width: 1280
+    height: 720
+    fx: 561.79718862595769
+    fy: 561.46049053435411
+    cx: 643.49424059711373
+    cy: 344.30617832682464
+    distortion: [-0.24776321654659408, 0.074589742789025762, 0.00020010415733276928, 0.00023476155179987635, -0.010510058960990047]
+output:
+  crop: [280, 0, 720, 720]   # the centre square of the frame, as the classifier sees it
+  size: [96, 96]             # rendered directly at the classifier bench input (cost, docs/benchmarks.md)
+  format: jpg
+  jpeg_quality: 95
+render:
+  samples_per_pixel: 4
+  max_bounces: 3
+  tone_curve: filmic
+  exposure_stops: 0
+lighting:
+  hdri_folder: ${TTOOL_CLS_HDRI_TRAIN}
+  procedural_probability: 0.25
+  intensity: [0.6, 1.6]
+  temperature_k: [3500, 7500]
+  rotation_deg: [0, 360]
+tool_finish: {bare_steel: 0.5, black_oxide: 0.25, chrome: 0.15, painted: 0.1}
+split:
+  validation_fraction: 0.1
+writers: {bop: true, classify: true, coco: true}
+classifier:
+  images_per_scene: 50
+  mount:
+    chuck_mm: [0, 75, 25]
+    axis_pitch_deg: 13
+    axis_yaw_deg: 0
+    disc_centre_mm: [-20, 150, 160]
+    disc_arbor_yaw_deg: 45
+    jitter_mm: 3
+    jitter_deg: 1
+    spin_deg: [0, 360]
+  camera_pitch_down_deg: [15, 45]
+  camera_height_mm: [900, 1500]
+  # background_folder: backgrounds/   # photos (jpg/png) hung behind the tool instead of a workshop
+  background_image_probability: 0
+  timber_probability: 0.5
+  penetration: [0, 0.35]
+  clutter_boxes: 4
+  augment:
+    hue_shift_deg: 4
+    brightness: [0.8, 1.2]
+    temperature_shift: 0.06
+    blur_probability: 0.3
+    blur_sigma_px: [0.3, 1.2]
+    noise_sigma: [1, 4]
+    jpeg_probability: 0.5
+    jpeg_quality: [55, 95]

@@ -1,0 +1,165 @@
+// Settling the size with the contour fit (issue 8): two auger-like bits of one typology, Ø20 and
+// Ø34, both 235 mm long, rendered through TTool's camera; the classifier's ranking is given the
+// wrong size first, and refining both from the user's rough pose must put the right one first.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "synthetic_scene.hpp"
+#include "ttool/core/error.hpp"
+#include "ttool/render/color.hpp"
+#include "ttool/render/render.hpp"
+#include "ttool/render/scene.hpp"
+#include "ttool/track/size_settling.hpp"
+
+namespace {
+
+using namespace ttool;
+
+// A closed frustum from radius r0 at z0 to r1 at z1, with both caps.
+void add_frustum(TriangleMesh& mesh, double r0, double r1, double z0, double z1, int segments) {
+  const int base = static_cast<int>(mesh.vertices.size());
+  for (int i = 0; i < segments; ++i) {
+    const double a = 2.0 * M_PI * i / segments;
+    mesh.vertices.emplace_back(r0 * std::cos(a), r0 * std::sin(a), z0);
+    mesh.vertices.emplace_back(r1 * std::cos(a), r1 * std::sin(a), z1);
+  }
+  const int c0 = static_cast<int>(mesh.vertices.size());
+  mesh.vertices.emplace_back(0, 0, z0);
+  mesh.vertices.emplace_back(0, 0, z1);
+  for (int i = 0; i < segments; ++i) {
+    const int j = (i + 1) % segments;
+    const int a0 = base + 2 * i, a1 = a0 + 1, b0 = base + 2 * j, b1 = b0 + 1;
+    mesh.faces.emplace_back(a0, b0, b1);
+    mesh.faces.emplace_back(a0, b1, a1);
+    mesh.faces.emplace_back(c0, b0, a0);
+    mesh.faces.emplace_back(c0 + 1, a1, b1);
+  }
+}
+
+// Shank Ø10 (z 0..60), flight of `diameter` (z 60..215), a cone to a 1 mm point at z = 235.
+TriangleMesh auger_like(double diameter) {
+  TriangleMesh m;
+  add_frustum(m, 5.0, 5.0, 0.0, 60.0, 32);
+  add_frustum(m, 0.5 * diameter, 0.5 * diameter, 60.0, 215.0, 48);
+  add_frustum(m, 0.5 * diameter, 0.5, 215.0, 235.0, 48);
+  return m;
+}
+
+const Camera& camera() {
+  static const Camera c = test::tracking_camera().resized(640, 360);
+  return c;
+}
+
+// The onboard view: the chuck end low in the image, the axis pitched 13° up from the optical
+// axis and leaning a little to the right.
+Pose truth() {
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.12, -0.225, 0.974).normalized();
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(axis).normalized();
+  Eigen::Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = axis.cross(x);
+  R.col(2) = axis;
+  return make_pose(R, Eigen::Vector3d(-10.0, 55.0, 120.0), "the auger test pose");
+}
+
+cv::Mat render_tool(const TriangleMesh& mesh) {
+  render::Scene scene;
+  render::SceneObject tool;
+  tool.mesh = std::make_shared<TriangleMesh>(mesh);
+  tool.world_from_model = truth();
+  tool.material = render::Diffuse{render::Rgb(0.75f, 0.55f, 0.15f), {}, {}, 0.3f, 0.5f};
+  tool.instance_id = 1;
+  scene.objects.push_back(tool);
+  scene.environment.procedural_seed = 3;
+  render::RenderOptions options;
+  options.samples_per_pixel = 2;
+  options.max_bounces = 1;
+  const render::RenderOutput out = render::render_image(scene, camera(), 17, options);
+  cv::Mat image(out.height, out.width, CV_8UC3);
+  for (int y = 0; y < out.height; ++y)
+    for (int x = 0; x < out.width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const std::size_t i = 3 * (static_cast<std::size_t>(y) * out.width + x) + c;
+        image.at<cv::Vec3b>(y, x)[2 - c] =
+            static_cast<std::uint8_t>(std::lround(255.0f * render::srgb_encode(std::clamp(out.rgb[i], 0.0f, 1.0f))));
+      }
+  return image;
+}
+
+struct AugerPair {
+  std::map<std::string, TriangleMesh> meshes;
+  std::map<std::string, track::ViewpointModel> models;
+  track::CandidateTools tools() const {
+    track::CandidateTools t;
+    t.typology = [](const std::string& id) -> std::optional<std::string> {
+      if (id.rfind("auger_drill_bit_", 0) == 0) return std::string("auger_drill_bit");
+      if (id == "spade_drill_bit_25_150") return std::string("spade_drill_bit");
+      return std::nullopt;
+    };
+    t.tracker_model = [this](const std::string& id) { return models.at(id); };
+    return t;
+  }
+};
+
+const AugerPair& pair() {
+  static const AugerPair p = [] {
+    AugerPair a;
+    track::ViewpointModelOptions options;
+    options.sphere_subdivisions = 3;
+    options.image_size = 200;
+    for (double d : {20.0, 34.0}) {
+      const std::string id = "auger_drill_bit_" + std::to_string(static_cast<int>(d)) + "_235";
+      a.meshes[id] = auger_like(d);
+      a.models[id] = track::build_viewpoint_model(a.meshes[id], options);
+    }
+    return a;
+  }();
+  return p;
+}
+
+TEST(SizeSettling, TheContourFitPicksTheRenderedAugerSizeOverTheClassifiersTopChoice) {
+  const AugerPair& p = pair();
+  const Pose rough = test::perturbed(truth(), 3.0, 2.0, 4);
+  for (const auto& [shown, wrong] : {std::pair<std::string, std::string>{"auger_drill_bit_34_235", "auger_drill_bit_20_235"},
+                                     {"auger_drill_bit_20_235", "auger_drill_bit_34_235"}}) {
+    const cv::Mat frame = render_tool(p.meshes.at(shown));
+    // The classifier is wrong about the size: it ranks the other auger first.
+    const std::vector<track::RankedTool> ranked = {{wrong, 0.55}, {shown, 0.40}, {"spade_drill_bit_25_150", 0.05}};
+    const track::SettledRanking s = track::settle_size(ranked, p.tools(), camera(), rough, frame);
+    ASSERT_EQ(s.candidates.size(), 2u);
+    EXPECT_EQ(s.typology, "auger_drill_bit");
+    EXPECT_EQ(s.classifier.front().tool_id, wrong);
+    ASSERT_EQ(s.with_fit.size(), 3u);
+    EXPECT_EQ(s.with_fit.front().tool_id, shown);
+    EXPECT_EQ(s.with_fit[1].tool_id, wrong);
+    EXPECT_EQ(s.with_fit[2].tool_id, "spade_drill_bit_25_150");
+    const double shown_score = s.candidates[1].fit_score, wrong_score = s.candidates[0].fit_score;
+    std::printf("frame shows %s: contour score %.4f for it, %.4f for %s\n", shown.c_str(), shown_score, wrong_score,
+                wrong.c_str());
+    EXPECT_GT(shown_score, wrong_score + 0.02);
+  }
+}
+
+TEST(SizeSettling, OnlyTheTopToolsTypologyIsRefined) {
+  const AugerPair& p = pair();
+  const std::vector<track::RankedTool> ranked = {
+      {"auger_drill_bit_20_235", 0.7}, {"spade_drill_bit_25_150", 0.2}, {"auger_drill_bit_34_235", 0.1}};
+  const auto candidates = track::same_typology_candidates(ranked, p.tools());
+  ASSERT_EQ(candidates.size(), 2u);
+  EXPECT_EQ(candidates[1].tool_id, "auger_drill_bit_34_235");
+  track::SizeSettlingOptions only_two;
+  only_two.max_candidates = 2;
+  EXPECT_EQ(track::same_typology_candidates(ranked, p.tools(), only_two).size(), 1u);
+  // A lone tool of its typology: nothing to settle, both rankings are the classifier's.
+  const std::vector<track::RankedTool> spade_first = {{"spade_drill_bit_25_150", 0.9}, {"auger_drill_bit_20_235", 0.1}};
+  const auto s = track::settle_size(spade_first, p.tools(), camera(), truth(), cv::Mat(360, 640, CV_8UC3, cv::Scalar::all(0)));
+  EXPECT_TRUE(s.candidates.empty());
+  EXPECT_EQ(s.with_fit.front().tool_id, "spade_drill_bit_25_150");
+  EXPECT_THROW(track::same_typology_candidates({{"unknown_tool", 1.0}}, p.tools()), Error);
+}
+
+}  // namespace

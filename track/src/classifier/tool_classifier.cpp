@@ -1,0 +1,141 @@
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <opencv2/dnn.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "ttool/core/atomic_file.hpp"
+#include "ttool/core/error.hpp"
+#include "ttool/track/classifier.hpp"
+
+namespace ttool::track {
+
+struct ToolClassifier::State {
+  // forward() changes the net's internal buffers, so a const rank() needs it mutable; one
+  // classifier must therefore not be used from two threads at once.
+  mutable cv::dnn::Net net;
+  std::vector<std::string> labels;
+  int input_size = 0;
+  cv::Scalar mean, std;
+};
+
+namespace {
+
+std::vector<std::string> read_labels(const std::filesystem::path& path) {
+  std::istringstream lines(read_file(path));
+  std::vector<std::string> labels;
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty()) labels.push_back(line);
+  }
+  if (labels.size() < 2)
+    throw Error(path.string() + " lists " + std::to_string(labels.size()) +
+                " tool(s); give the labels.txt `ttool train` wrote (one tool id per line, at least 2).");
+  return labels;
+}
+
+cv::Scalar read_triplet(const nlohmann::json& j, const char* key, const std::filesystem::path& file) {
+  if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3)
+    throw Error(file.string() + ": '" + key + "' must be a list of 3 numbers (RGB); rewrite it with `ttool train`.");
+  return cv::Scalar(j[key][0].get<double>(), j[key][1].get<double>(), j[key][2].get<double>());
+}
+
+}  // namespace
+
+ToolClassifier::ToolClassifier(std::unique_ptr<State> state) : state_(std::move(state)) {}
+ToolClassifier::~ToolClassifier() = default;
+ToolClassifier::ToolClassifier(ToolClassifier&&) noexcept = default;
+ToolClassifier& ToolClassifier::operator=(ToolClassifier&&) noexcept = default;
+
+ToolClassifier ToolClassifier::load(const std::filesystem::path& path) {
+  const bool is_file = std::filesystem::is_regular_file(path);
+  const std::filesystem::path dir = is_file ? path.parent_path() : path;
+  const std::filesystem::path onnx = is_file ? path : dir / "model.onnx";
+  if (!std::filesystem::is_regular_file(onnx))
+    throw Error("--model " + path.string() + " has no model.onnx; give the --out folder of `ttool train` or its model.onnx.");
+  const std::filesystem::path meta_path = dir / "classifier.json";
+  nlohmann::json meta;
+  try {
+    meta = nlohmann::json::parse(read_file(meta_path));
+  } catch (const nlohmann::json::exception&) {
+    throw Error(meta_path.string() + " is not valid JSON; rewrite it with `ttool train` (docs/classifier.md).");
+  }
+  if (meta.value("format_version", 0) != 1)
+    throw Error(meta_path.string() + " has format_version " + meta.value("format_version", nlohmann::json(nullptr)).dump() +
+                "; this ttool reads 1, so retrain with `ttool train`.");
+  if (meta.value("channel_order", "") != "RGB" || meta.value("crop", "") != "centre_square" ||
+      meta.value("resize", "") != "area" || meta.value("output", "") != "softmax")
+    throw Error(meta_path.string() +
+                " asks for a preprocessing this runtime does not do; it needs RGB, centre_square, area and softmax (docs/classifier.md).");
+  auto state = std::make_unique<State>();
+  state->input_size = meta.value("input_size", 0);
+  if (state->input_size < 16 || state->input_size > 1024)
+    throw Error(meta_path.string() + ": input_size must be 16..1024 px; rewrite it with `ttool train`.");
+  state->mean = read_triplet(meta, "mean", meta_path);
+  state->std = read_triplet(meta, "std", meta_path);
+  state->labels = read_labels(dir / "labels.txt");
+  try {
+    state->net = cv::dnn::readNetFromONNX(onnx.string());
+  } catch (const cv::Exception& e) {
+    throw Error(onnx.string() + " cannot be read by OpenCV DNN (" + e.err + "); export it again with `ttool train`.");
+  }
+  state->net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  state->net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  ToolClassifier classifier(std::move(state));
+  // One dry run checks that the output has one probability per label, at load and not mid-track.
+  const cv::Mat probe(classifier.input_size(), classifier.input_size(), CV_8UC3, cv::Scalar::all(128));
+  const std::size_t outputs = classifier.probabilities(probe).size();
+  if (outputs != classifier.labels().size())
+    throw Error(onnx.string() + " gives " + std::to_string(outputs) + " outputs but " + (dir / "labels.txt").string() +
+                " lists " + std::to_string(classifier.labels().size()) + " tools; keep the files of one `ttool train` run together.");
+  return classifier;
+}
+
+cv::Mat ToolClassifier::preprocess(const cv::Mat& bgr) const {
+  if (bgr.empty() || bgr.type() != CV_8UC3)
+    throw Error("the classifier needs an 8-bit, 3-channel BGR image; convert the frame with cv::cvtColor first.");
+  // The renderer's classifier crop: a 1280x720 onboard frame gives its 720x720 centre.
+  const int side = std::min(bgr.cols, bgr.rows);
+  const cv::Rect square((bgr.cols - side) / 2, (bgr.rows - side) / 2, side, side);
+  cv::Mat resized;
+  if (side == state_->input_size)
+    resized = bgr(square);
+  else
+    cv::resize(bgr(square), resized, cv::Size(state_->input_size, state_->input_size), 0, 0, cv::INTER_AREA);
+  std::vector<cv::Mat> bgr_planes;
+  cv::split(resized, bgr_planes);
+  // NCHW, RGB: each plane is written straight into the blob, (v / 255 - mean) / std per channel.
+  const int size = state_->input_size;
+  cv::Mat blob({1, 3, size, size}, CV_32F);
+  for (int c = 0; c < 3; ++c) {
+    cv::Mat plane(size, size, CV_32F, blob.ptr<float>(0, c));
+    const double alpha = 1.0 / (255.0 * state_->std[c]);
+    bgr_planes[2 - c].convertTo(plane, CV_32F, alpha, -state_->mean[c] / state_->std[c]);
+  }
+  return blob;
+}
+
+std::vector<double> ToolClassifier::probabilities(const cv::Mat& bgr) const {
+  state_->net.setInput(preprocess(bgr));
+  const cv::Mat out = state_->net.forward();
+  const cv::Mat flat = out.reshape(1, 1);
+  std::vector<double> p(flat.cols);
+  for (int i = 0; i < flat.cols; ++i) p[i] = flat.at<float>(0, i);
+  return p;
+}
+
+std::vector<RankedTool> ToolClassifier::rank(const cv::Mat& bgr) const {
+  const std::vector<double> p = probabilities(bgr);
+  std::vector<std::size_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] > p[b]; });
+  std::vector<RankedTool> ranked;
+  for (std::size_t i : order) ranked.push_back({state_->labels[i], p[i]});
+  return ranked;
+}
+
+const std::vector<std::string>& ToolClassifier::labels() const { return state_->labels; }
+int ToolClassifier::input_size() const { return state_->input_size; }
+
+}  // namespace ttool::track
