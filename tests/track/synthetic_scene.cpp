@@ -28,23 +28,7 @@ void add_box(TriangleMesh& mesh, const Eigen::Vector3d& lo, const Eigen::Vector3
 }
 
 void add_cylinder(TriangleMesh& mesh, double radius, double z0, double z1, int segments) {
-  const int base = static_cast<int>(mesh.vertices.size());
-  for (int i = 0; i < segments; ++i) {
-    const double a = 2.0 * M_PI * i / segments;
-    mesh.vertices.emplace_back(radius * std::cos(a), radius * std::sin(a), z0);
-    mesh.vertices.emplace_back(radius * std::cos(a), radius * std::sin(a), z1);
-  }
-  const int c0 = static_cast<int>(mesh.vertices.size());
-  mesh.vertices.emplace_back(0, 0, z0);
-  mesh.vertices.emplace_back(0, 0, z1);
-  for (int i = 0; i < segments; ++i) {
-    const int j = (i + 1) % segments;
-    const int a0 = base + 2 * i, a1 = a0 + 1, b0 = base + 2 * j, b1 = b0 + 1;
-    mesh.faces.emplace_back(a0, b0, b1);
-    mesh.faces.emplace_back(a0, b1, a1);
-    mesh.faces.emplace_back(c0, b0, a0);
-    mesh.faces.emplace_back(c0 + 1, a1, b1);
-  }
+  add_frustum(mesh, radius, radius, z0, z1, segments);
 }
 
 cv::Mat to_bgr(const render::RenderOutput& out) {
@@ -87,6 +71,26 @@ cv::Mat render_frame(bool occluded) {
 }
 
 }  // namespace
+
+void add_frustum(TriangleMesh& mesh, double r0, double r1, double z0, double z1, int segments) {
+  const int base = static_cast<int>(mesh.vertices.size());
+  for (int i = 0; i < segments; ++i) {
+    const double a = 2.0 * M_PI * i / segments;
+    mesh.vertices.emplace_back(r0 * std::cos(a), r0 * std::sin(a), z0);
+    mesh.vertices.emplace_back(r1 * std::cos(a), r1 * std::sin(a), z1);
+  }
+  const int c0 = static_cast<int>(mesh.vertices.size());
+  mesh.vertices.emplace_back(0, 0, z0);
+  mesh.vertices.emplace_back(0, 0, z1);
+  for (int i = 0; i < segments; ++i) {
+    const int j = (i + 1) % segments;
+    const int a0 = base + 2 * i, a1 = a0 + 1, b0 = base + 2 * j, b1 = b0 + 1;
+    mesh.faces.emplace_back(a0, b0, b1);
+    mesh.faces.emplace_back(a0, b1, a1);
+    mesh.faces.emplace_back(c0, b0, a0);
+    mesh.faces.emplace_back(c0 + 1, a1, b1);
+  }
+}
 
 const TriangleMesh& spade_bit_mesh() {
   static const TriangleMesh mesh = [] {

@@ -12,6 +12,9 @@
 
 namespace ttool::test {
 
+// A closed frustum about the z axis from radius r0 at z0 to r1 at z1, with both caps.
+void add_frustum(TriangleMesh& mesh, double r0, double r1, double z0, double z1, int segments);
+
 // A cylinder shank (Ø8, z 0..60) and a flat paddle (22 × 2.4, z 55..95): the axis is +z.
 const TriangleMesh& spade_bit_mesh();
 // Built once per process: 2,562 views, 300-pixel silhouettes (half the default, for test speed).

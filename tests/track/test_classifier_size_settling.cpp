@@ -19,33 +19,12 @@ namespace {
 
 using namespace ttool;
 
-// A closed frustum from radius r0 at z0 to r1 at z1, with both caps.
-void add_frustum(TriangleMesh& mesh, double r0, double r1, double z0, double z1, int segments) {
-  const int base = static_cast<int>(mesh.vertices.size());
-  for (int i = 0; i < segments; ++i) {
-    const double a = 2.0 * M_PI * i / segments;
-    mesh.vertices.emplace_back(r0 * std::cos(a), r0 * std::sin(a), z0);
-    mesh.vertices.emplace_back(r1 * std::cos(a), r1 * std::sin(a), z1);
-  }
-  const int c0 = static_cast<int>(mesh.vertices.size());
-  mesh.vertices.emplace_back(0, 0, z0);
-  mesh.vertices.emplace_back(0, 0, z1);
-  for (int i = 0; i < segments; ++i) {
-    const int j = (i + 1) % segments;
-    const int a0 = base + 2 * i, a1 = a0 + 1, b0 = base + 2 * j, b1 = b0 + 1;
-    mesh.faces.emplace_back(a0, b0, b1);
-    mesh.faces.emplace_back(a0, b1, a1);
-    mesh.faces.emplace_back(c0, b0, a0);
-    mesh.faces.emplace_back(c0 + 1, a1, b1);
-  }
-}
-
 // Shank Ø10 (z 0..60), flight of `diameter` (z 60..215), a cone to a 1 mm point at z = 235.
 TriangleMesh auger_like(double diameter) {
   TriangleMesh m;
-  add_frustum(m, 5.0, 5.0, 0.0, 60.0, 32);
-  add_frustum(m, 0.5 * diameter, 0.5 * diameter, 60.0, 215.0, 48);
-  add_frustum(m, 0.5 * diameter, 0.5, 215.0, 235.0, 48);
+  ttool::test::add_frustum(m, 5.0, 5.0, 0.0, 60.0, 32);
+  ttool::test::add_frustum(m, 0.5 * diameter, 0.5 * diameter, 60.0, 215.0, 48);
+  ttool::test::add_frustum(m, 0.5 * diameter, 0.5, 215.0, 235.0, 48);
   return m;
 }
 
