@@ -2,6 +2,7 @@
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
+#include <complex>
 #include <iostream>
 
 #include "mc_estimate.hpp"
@@ -23,6 +24,27 @@ TEST(Fresnel, ConductorAtNormalIncidenceMatchesTheClosedForm) {
   EXPECT_NEAR(fresnel_conductor(1.0f, steel.eta, steel.k)[0], 0.531f, 0.002f);
   EXPECT_GT(fresnel_conductor(0.01f, steel.eta, steel.k)[0], 0.9f);
   EXPECT_LT(fresnel_conductor(0.5f, steel.eta, steel.k)[0], fresnel_conductor(0.1f, steel.eta, steel.k)[0]);
+}
+
+// The renderer evaluates the conductor Fresnel term in real arithmetic; the textbook form is
+// the complex one. They must agree at every angle, for metals and for k = 0 (a dielectric).
+TEST(Fresnel, ConductorRealFormEqualsTheComplexFormula) {
+  const auto complex_form = [](double cos_i, double eta, double k) {
+    const std::complex<double> n(eta, k);
+    const std::complex<double> cos_t = std::sqrt(1.0 - (1.0 - cos_i * cos_i) / (n * n));
+    const std::complex<double> r_p = (n * cos_i - cos_t) / (n * cos_i + cos_t);
+    const std::complex<double> r_s = (cos_i - n * cos_t) / (cos_i + n * cos_t);
+    return 0.5 * (std::norm(r_p) + std::norm(r_s));
+  };
+  double worst = 0.0;
+  for (const auto& [n, k] : {std::pair{2.9114f, 3.0893f}, std::pair{0.18299f, 3.4242f}, std::pair{1.5f, 0.0f},
+                             std::pair{3.2f, 3.7f}, std::pair{1.0f, 1e4f}}) {
+    for (int i = 0; i <= 200; ++i) {
+      const float c = static_cast<float>(i) / 200.0f;
+      worst = std::max(worst, std::abs(fresnel_conductor(c, n, k) - complex_form(c, n, k)));
+    }
+  }
+  EXPECT_LT(worst, 2e-6) << "largest difference between the real and the complex form";
 }
 
 TEST(Fresnel, DielectricMatchesTheClosedFormAndSpecularMapping) {

@@ -5,7 +5,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <complex>
 
 #include "ttool/render/color.hpp"
 
@@ -76,16 +75,34 @@ struct AnisotropicGgx {
 inline Eigen::Vector3f reflect(const Eigen::Vector3f& w, const Eigen::Vector3f& m) { return 2.0f * w.dot(m) * m - w; }
 
 // Unpolarised Fresnel reflectance of a conductor with complex index eta + i k seen from air,
-// for one wavelength (the exact formula, not Schlick's approximation).
+// for one wavelength: the exact formula, not Schlick's approximation. It is written in real
+// arithmetic (with a^2 + b^2 = |n^2 - sin^2|, a = Re sqrt(n^2 - sin^2)) because std::complex
+// division carries C99 NaN/infinity checks that cost a path tracer a few percent; the result
+// equals the complex form to float rounding (test_materials.cpp).
 inline float fresnel_conductor(float cos_i, float eta, float k) {
   cos_i = std::clamp(cos_i, 0.0f, 1.0f);
-  const std::complex<float> n(eta, k);
-  const float sin2_i = 1.0f - cos_i * cos_i;
-  const std::complex<float> sin2_t = sin2_i / (n * n);
-  const std::complex<float> cos_t = std::sqrt(1.0f - sin2_t);
-  const std::complex<float> r_parallel = (n * cos_i - cos_t) / (n * cos_i + cos_t);
-  const std::complex<float> r_perpendicular = (cos_i - n * cos_t) / (cos_i + n * cos_t);
-  return 0.5f * (std::norm(r_parallel) + std::norm(r_perpendicular));
+  const float cos2 = cos_i * cos_i;
+  const float sin2 = 1.0f - cos2;
+  const float eta2 = eta * eta;
+  const float k2 = k * k;
+  const float t0 = eta2 - k2 - sin2;
+  const float a2_plus_b2 = std::sqrt(t0 * t0 + 4.0f * eta2 * k2);
+  // a = Re sqrt(n^2 - sin^2), b its imaginary part, a b = eta k. When t0 < 0 (a strong absorber)
+  // a^2 = (|.| + t0) / 2 cancels, so a comes from b instead.
+  float a;
+  if (t0 >= 0.0f) {
+    a = std::sqrt(0.5f * (a2_plus_b2 + t0));
+  } else {
+    const float b = std::sqrt(0.5f * (a2_plus_b2 - t0));
+    a = b > 0.0f ? eta * k / b : 0.0f;
+  }
+  const float t1 = a2_plus_b2 + cos2;
+  const float t2 = 2.0f * cos_i * a;
+  const float r_perpendicular = (t1 - t2) / (t1 + t2);
+  const float t3 = cos2 * a2_plus_b2 + sin2 * sin2;
+  const float t4 = t2 * sin2;
+  const float r_parallel = r_perpendicular * (t3 - t4) / (t3 + t4);
+  return 0.5f * (r_parallel + r_perpendicular);
 }
 
 inline Rgb fresnel_conductor(float cos_i, const Rgb& eta, const Rgb& k) {
