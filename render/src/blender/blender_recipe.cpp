@@ -27,12 +27,7 @@ PendingFrame sample_frame(const Recipe& recipe, const RecipeInputs& inputs, int 
   PendingFrame pending;
   pending.index = index;
   pending.slot = frame_slot(recipe, index);
-  recipe_detail::SampledFrame sampled;
-  switch (recipe.kind) {
-    case RecipeKind::classifier: sampled = recipe_detail::sample_classifier_frame(recipe, inputs, pending.slot); break;
-    case RecipeKind::capture: sampled = recipe_detail::sample_capture_frame(recipe, inputs, pending.slot); break;
-    case RecipeKind::sequence: sampled = recipe_detail::sample_sequence_frame(recipe, inputs, pending.slot); break;
-  }
+  recipe_detail::SampledFrame sampled = recipe_detail::sample_frame(recipe, inputs, pending.slot);
   pending.instances = std::move(sampled.instances);
   BlenderRenderRequest& request = pending.request;
   request.name = fmt::format("img{:08d}", index);
@@ -51,11 +46,7 @@ DatasetFrame finish_frame(const Recipe& recipe, PendingFrame& pending, RenderOut
   DatasetFrame frame{pending.slot.scene_id, pending.slot.image_id, scene_is_validation(recipe, pending.slot.scene_id),
                      camera, pending.request.scene.world_from_camera, std::move(pending.instances), std::move(render),
                      {}};
-  frame.rgb8 = to_srgb8(frame.render, recipe.render.tone);
-  if (recipe.kind == RecipeKind::classifier) {
-    RecipeRandom rng(pending.request.seed, "augment");
-    frame.rgb8 = recipe_detail::post_augment(frame.rgb8, camera.width(), camera.height(), recipe.classifier.augment, rng);
-  }
+  frame.rgb8 = recipe_detail::finish_rgb8(recipe, frame.render, camera, pending.request.seed);
   return frame;
 }
 

@@ -82,15 +82,31 @@ std::shared_ptr<const RayTable> ray_table_for(const Camera& camera) {
 
 }  // namespace
 
+namespace recipe_detail {
+
+SampledFrame sample_frame(const Recipe& recipe, const RecipeInputs& inputs, const FrameSlot& slot) {
+  switch (recipe.kind) {
+    case RecipeKind::classifier: return sample_classifier_frame(recipe, inputs, slot);
+    case RecipeKind::capture: return sample_capture_frame(recipe, inputs, slot);
+    case RecipeKind::sequence: return sample_sequence_frame(recipe, inputs, slot);
+  }
+  throw Error(fmt::format("the recipe {} has an unknown kind.", recipe.file.string()));
+}
+
+std::vector<std::uint8_t> finish_rgb8(const Recipe& recipe, const RenderOutput& render, const Camera& camera,
+                                      std::uint64_t image_seed) {
+  std::vector<std::uint8_t> rgb8 = to_srgb8(render, recipe.render.tone);
+  if (recipe.kind != RecipeKind::classifier) return rgb8;
+  RecipeRandom rng(image_seed, "augment");
+  return post_augment(rgb8, camera.width(), camera.height(), recipe.classifier.augment, rng);
+}
+
+}  // namespace recipe_detail
+
 DatasetFrame render_recipe_frame(const Recipe& recipe, const RecipeInputs& inputs, int index) {
   if (index < 0) throw Error(fmt::format("image index {} of the recipe {} is negative.", index, recipe.file.string()));
   const FrameSlot slot = frame_slot(recipe, index);
-  recipe_detail::SampledFrame sampled;
-  switch (recipe.kind) {
-    case RecipeKind::classifier: sampled = recipe_detail::sample_classifier_frame(recipe, inputs, slot); break;
-    case RecipeKind::capture: sampled = recipe_detail::sample_capture_frame(recipe, inputs, slot); break;
-    case RecipeKind::sequence: sampled = recipe_detail::sample_sequence_frame(recipe, inputs, slot); break;
-  }
+  recipe_detail::SampledFrame sampled = recipe_detail::sample_frame(recipe, inputs, slot);
   const Camera camera = recipe.output_camera();
   const auto rays = ray_table_for(camera);
   const PreparedScene prepared(sampled.scene);
@@ -105,11 +121,7 @@ DatasetFrame render_recipe_frame(const Recipe& recipe, const RecipeInputs& input
   DatasetFrame frame{slot.scene_id, slot.image_id, scene_is_validation(recipe, slot.scene_id), camera,
                      sampled.scene.world_from_camera, std::move(sampled.instances), RenderOutput{}, {}};
   frame.render = render_image(prepared, *rays, sampled.scene.world_from_camera, seed, options);
-  frame.rgb8 = to_srgb8(frame.render, recipe.render.tone);
-  if (recipe.kind == RecipeKind::classifier) {
-    RecipeRandom rng(seed, "augment");
-    frame.rgb8 = recipe_detail::post_augment(frame.rgb8, camera.width(), camera.height(), recipe.classifier.augment, rng);
-  }
+  frame.rgb8 = recipe_detail::finish_rgb8(recipe, frame.render, camera, seed);
   return frame;
 }
 

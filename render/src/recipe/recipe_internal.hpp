@@ -21,6 +21,8 @@ struct SampledFrame {
 SampledFrame sample_classifier_frame(const Recipe& recipe, const RecipeInputs& inputs, const FrameSlot& slot);
 SampledFrame sample_capture_frame(const Recipe& recipe, const RecipeInputs& inputs, const FrameSlot& slot);
 SampledFrame sample_sequence_frame(const Recipe& recipe, const RecipeInputs& inputs, const FrameSlot& slot);
+// The frame of the recipe's kind; both backends start from it, so they render the same scenes.
+SampledFrame sample_frame(const Recipe& recipe, const RecipeInputs& inputs, const FrameSlot& slot);
 
 // --- lighting ---------------------------------------------------------------------------------
 // The relative RGB of black-body light at `kelvin`, 1 at 6500 K, unit luminance.
@@ -82,5 +84,9 @@ Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& tar
 // Hue, brightness, temperature, blur, sensor noise, JPEG on 8-bit RGB (row-major, 3 per pixel).
 std::vector<std::uint8_t> post_augment(const std::vector<std::uint8_t>& rgb8, int width, int height,
                                        const PostAugmentation& augment, RecipeRandom& rng);
+// The frame's 8-bit sRGB as written: the recipe's tone curve, then (classifier sets) the
+// post-augmentation seeded from the image's seed. Both backends finish through it.
+std::vector<std::uint8_t> finish_rgb8(const Recipe& recipe, const RenderOutput& render, const Camera& camera,
+                                      std::uint64_t image_seed);
 
 }  // namespace ttool::render::recipe_detail
