@@ -26,6 +26,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+constexpr double kCarvedAlphaPerVoxel = 6.0;
+
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -244,6 +246,9 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
   for (auto& v : photos.views) v.bgr.release();  // the report reads the photos again for its thumbnails
 
   mesh::IsolatedTool tool = mesh::isolate_tool_head(carved, o.isolation);
+  spdlog::info("isolated the tool head: cut at {:.2f} mm{}, {} points ({} side, {} cap, {} gap points added)",
+               tool.stand_top_height_mm, tool.stand_height_given ? " (given)" : (tool.stand_found ? "" : " (no stand)"),
+               tool.points.size(), tool.side_points_added, tool.cap_points_added, tool.gap_points_added);
   if (o.point_cloud) {
     mesh::FusionStats fusion;
     tool = mesh::fuse_point_cloud(tool, mesh::read_point_cloud_ply(*o.point_cloud, o.point_cloud_unit_scale), {},
@@ -254,7 +259,13 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
 
   step = Clock::now();
   spdlog::info("wrapping {} surface points watertight", tool.points.size());
-  const TriangleMesh wrapped = mesh::wrap_watertight(tool.points, o.wrap, &r.wrap);
+  mesh::WrapOptions wrap_options = o.wrap;
+  // Carved points: the wrap's general default (2.5 x the point spacing, ~0.75 mm at 0.25 mm
+  // voxels) let the ball into the solid on rendered captures, which wrapped both sides of the
+  // point shell (a double skin of ~1/50 of the volume); 6 voxels did not (docs/scan.md).
+  if (!(wrap_options.alpha_mm > 0.0)) wrap_options.alpha_mm = kCarvedAlphaPerVoxel * carved.voxel_mm;
+  const TriangleMesh wrapped = mesh::wrap_watertight(tool.points, wrap_options, &r.wrap);
+  for (const auto& problem : r.wrap.problems) spdlog::warn("wrap: {}", problem);
   mesh::CanonicalFrameOptions frame_options;
   frame_options.shape = shape;
   frame_options.up = o.isolation.up;
@@ -304,6 +315,8 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
       {"voxel_mm", carved.voxel_mm},
       {"stand_found", r.isolated.stand_found},
       {"stand_cut_height_mm", r.isolated.stand_top_height_mm},
+      {"stand_height_given", r.isolated.stand_height_given},
+      {"gap_points_added", r.isolated.gap_points_added},
       {"hidden_length_mm", o.hidden_length_mm},
       {"wrap", {{"alpha_mm", r.wrap.alpha_mm}, {"offset_mm", r.wrap.offset_mm},
                 {"offset_compensated", r.wrap.offset_compensated}, {"mean_offset_after_mm", r.wrap.mean_offset_after_mm},
@@ -325,6 +338,8 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
                {"views", photos.names.size()},
                {"views_used_by_carving", r.carve.views_used},
                {"stand_cut_height_mm", r.isolated.stand_top_height_mm},
+               {"stand_height_given", r.isolated.stand_height_given},
+               {"roof_trim_top_height_mm", r.isolated.roof_trim_top_height_mm},
                {"seconds", {{"silhouettes", silhouette_seconds}, {"carving", carve_seconds}, {"wrap", wrap_seconds},
                             {"total", r.seconds}}}};
   write_file_atomic(o.workdir / "mesh.json", r.summary.dump(2) + "\n");

@@ -89,7 +89,8 @@ TEST(Isolate, WithoutAStandKeepsTheWholeToolAndDropsClutter) {
   std::size_t clutter_points = 0;
   for (const auto& p : hull.points) clutter_points += p.x() > 30.0 ? 1 : 0;
   EXPECT_GT(clutter_points, 100u);
-  EXPECT_EQ(tool.points.size(), hull.points.size() - clutter_points);
+  // Every hull point off the clutter is kept; the gap fill may add occupancy faces on top.
+  EXPECT_EQ(tool.points.size() - tool.gap_points_added, hull.points.size() - clutter_points);
 }
 
 TEST(Isolate, RejectsAnEmptyHullAndABadUpDirection) {
@@ -104,5 +105,73 @@ TEST(Isolate, RejectsAnEmptyHullAndABadUpDirection) {
     ADD_FAILURE() << "a zero up direction was accepted";
   } catch (const ttool::Error& e) {
     EXPECT_NE(std::string(e.what()).find("IsolationOptions::up"), std::string::npos);
+  }
+}
+
+// A bit whose head (Ø44) is wider than its 32 mm stand: the automatic rule ("a wide block at the
+// bottom") cannot see the stand, so the user gives its measured height.
+TEST(Isolate, CutsFlatAtAGivenStandHeightUnderAHeadWiderThanTheStand) {
+  const StandScene& scene = stand_scene();
+  constexpr double kShank = 6.0, kHead = 22.0, kHeadBottom = 75.0, kTop = 95.0;
+  const tt::ConvexSolid shank = tt::vertical_prism(6, kShank, -5.0, -kHeadBottom, Eigen::Vector2d::Zero());
+  const tt::ConvexSolid head = tt::vertical_prism(12, kHead, -kHeadBottom, -kTop, Eigen::Vector2d::Zero());
+  const tmesh::CarvedHull hull = scene.carve({shank, head, scene.stand, scene.clutter});
+  const tmesh::IsolatedTool automatic = tmesh::isolate_tool_head(hull, tmesh::IsolationOptions{});
+  std::printf("[ isolate  ] head wider than the stand, automatic: stand %s, cut %.2f mm\n",
+              automatic.stand_found ? "found" : "not found", automatic.stand_top_height_mm);
+  tmesh::IsolationOptions given;
+  given.stand_height_mm = kStandTop;
+  const tmesh::IsolatedTool tool = tmesh::isolate_tool_head(hull, given);
+  std::printf("[ isolate  ] given %.1f mm: cut %.2f mm, roof trimmed up to %.2f mm, %zu side and %zu cap points added\n",
+              kStandTop, tool.stand_top_height_mm, tool.roof_trim_top_height_mm, tool.side_points_added,
+              tool.cap_points_added);
+  ASSERT_TRUE(tool.stand_found);
+  EXPECT_TRUE(tool.stand_height_given);
+  EXPECT_NEAR(tool.stand_top_height_mm, kStandTop, hull.voxel_mm);
+  ASSERT_FALSE(tool.points.empty());
+  double lowest = 1e9, top = 0.0, widest_shank = 0.0, widest_head = 0.0, widest_cap = 0.0, widest_shank_at = 0.0;
+  std::size_t cap = 0;
+  for (const auto& p : tool.points) {
+    lowest = std::min(lowest, height(p));
+    top = std::max(top, height(p));
+    if (height(p) < kStandTop + 0.5 * hull.voxel_mm) {
+      ++cap;
+      widest_cap = std::max(widest_cap, radial(p));
+    } else if (height(p) < kHeadBottom - 25.0) {  // the head casts an uncarvable skirt of its own below it
+      if (radial(p) > widest_shank) widest_shank_at = height(p);
+      widest_shank = std::max(widest_shank, radial(p));
+    } else {
+      widest_head = std::max(widest_head, radial(p));
+    }
+  }
+  std::printf("[ isolate  ] lowest %.2f, top %.2f; widest radius: cut face %.2f, shank %.2f at %.2f (hexagon %.0f), head "
+              "%.2f (%.0f)\n",
+              lowest, top, widest_cap, widest_shank, widest_shank_at, kShank, widest_head, kHead);
+  std::printf("[ isolate  ] section areas from %.1f mm:", tool.profile_base_height_mm);
+  for (std::size_t b = 0; b < tool.section_area_mm2.size(); ++b) std::printf(" %.0f", tool.section_area_mm2[b]);
+  std::printf("\n");
+  // The model starts at the given height, within one voxel, and its cut face is closed.
+  EXPECT_NEAR(lowest, kStandTop, hull.voxel_mm);
+  EXPECT_GT(cap, 20u);
+  EXPECT_LT(widest_cap, kShank * 1.1);
+  // No roof skirt on the shank, and the head is whole.
+  EXPECT_LT(widest_shank, kShank * 1.1);
+  EXPECT_GT(widest_head, kHead * 0.95);
+  EXPECT_GT(top, kTop - 1.0);
+  for (const auto& p : tool.points) EXPECT_LT(p.x(), 30.0) << "a clutter point was kept";
+}
+
+TEST(Isolate, RejectsANegativeStandHeightAndOneAboveTheTool) {
+  const StandScene& scene = stand_scene();
+  const tmesh::CarvedHull hull = scene.carve({scene.bit, scene.stand}, 2.0);
+  tmesh::IsolationOptions o;
+  o.stand_height_mm = -3.0;
+  EXPECT_THROW(tmesh::isolate_tool_head(hull, o), ttool::Error);
+  o.stand_height_mm = 500.0;
+  try {
+    tmesh::isolate_tool_head(hull, o);
+    ADD_FAILURE() << "a stand higher than the tool was accepted";
+  } catch (const ttool::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--stand-height"), std::string::npos);
   }
 }

@@ -25,7 +25,20 @@ void add_mesh_stage_options(CLI::App* command, MeshStageCliOptions& o, bool requ
   command->add_option("--point-cloud-scale", o.point_cloud_unit_scale, "Multiply the PLY's coordinates by this (1000: metres)")->capture_default_str();
   command->add_option("--hidden-length", o.hidden_length_mm,
                       "Shank length hidden in the stand, mm: the model's origin goes this far below what was seen")->capture_default_str();
+  command->add_option("--stand-height", o.stand_height_mm,
+                      "Measured height of the stand's top above the board, mm: the model is cut flat there (0: found "
+                      "automatically, which fails when the tool is wider than the stand)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 500.0));
   command->add_option("--voxel", o.voxel_mm, "Finest carving cell, mm")->capture_default_str()->check(CLI::Range(0.05, 5.0));
+  command->add_option("--alpha", o.alpha_mm, "Alpha of the CGAL wrap, mm (0: 2.5 x the point spacing, docs/wrap.md)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 20.0));
+  command->add_option("--disagreeing-views", o.disagreeing_views,
+                      "Silhouettes a point may fall outside and stay in the hull (-1: drop disagreeing views, then "
+                      "carve exactly)")
+      ->capture_default_str()
+      ->check(CLI::Range(-1, 100));
   command->add_option("--triangles", o.triangles, "Triangle budget of the model (the tracker's)")->capture_default_str()->check(CLI::Range(500, 2000000));
   command->add_flag("--overwrite", o.overwrite, "Replace a tool of the same id in the library");
   command->add_flag("--no-report", o.no_report, "Do not write WORKDIR/report.html");
@@ -40,8 +53,11 @@ scan::MeshStageOptions to_mesh_stage_options(const MeshStageCliOptions& o) {
   if (!o.point_cloud.empty()) s.point_cloud = o.point_cloud;
   s.point_cloud_unit_scale = o.point_cloud_unit_scale;
   s.hidden_length_mm = o.hidden_length_mm;
+  s.isolation.stand_height_mm = o.stand_height_mm;
   s.hull.voxel_mm = o.voxel_mm;
   s.wrap.max_triangles = o.triangles;
+  s.wrap.alpha_mm = o.alpha_mm;
+  s.hull.max_disagreeing_views = o.disagreeing_views;
   s.overwrite = o.overwrite;
   s.write_report = !o.no_report;
   s.progress = !o.no_progress;
@@ -52,7 +68,9 @@ int run_mesh_stage_and_print(const scan::MeshStageOptions& s, const MeshStageCli
   const auto start = std::chrono::steady_clock::now();
   const scan::MeshStageResult r = scan::run_mesh_stage(s);
   std::printf("masks: %zu photos, carved from %d; stand cut at %.2f mm above the board%s\n", r.silhouettes.size(),
-              r.carve.views_used, r.isolated.stand_top_height_mm, r.isolated.stand_found ? "" : " (no stand found)");
+              r.carve.views_used, r.isolated.stand_top_height_mm,
+              r.isolated.stand_height_given ? " (the given --stand-height)"
+                                            : (r.isolated.stand_found ? "" : " (no stand found)"));
   std::printf("added %s to %s: %zu triangles, length %.2f mm, diameter %.2f mm, volume %.1f mm^3 (%.1f s)\n",
               r.entry.id.c_str(), s.library.string().c_str(), r.model.faces.size(), r.frame.length_mm,
               r.frame.diameter_mm, r.entry.qa.volume_mm3, r.seconds);

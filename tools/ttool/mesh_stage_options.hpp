@@ -13,7 +13,11 @@ struct MeshStageCliOptions {
   std::string tool, library, masks, point_cloud;
   double point_cloud_unit_scale = 1.0;
   double hidden_length_mm = 0.0;
+  double stand_height_mm = 0.0;  // 0: find the stand's top automatically
   double voxel_mm = 0.25;
+  double alpha_mm = 0.0;  // 0: automatic (docs/wrap.md)
+  // 1, not the library's automatic -1: measured better on rendered captures (docs/scan.md).
+  int disagreeing_views = 1;
   std::size_t triangles = 20000;
   bool overwrite = false;
   bool no_report = false;

@@ -67,6 +67,33 @@ StandCut find_stand_cut(const SectionProfile& profile, double area_ratio, double
   cut.face_height = profile.base_height + static_cast<double>(face) * profile.step;
   // The bin at the neck is the first kept: cut at its lower edge.
   cut.cut_height = profile.base_height + static_cast<double>(neck) * profile.step;
+  cut.roof_top = cut.cut_height;
+  return cut;
+}
+
+// The user measured the stand, so the cut is flat at that height whatever the tool's width. The
+// roof still stands on the face above it: its top is the neck, searched as above but from the cut.
+StandCut given_stand_cut(const SectionProfile& profile, double stand_height, double neck_tolerance, double neck_search_mm) {
+  StandCut cut;
+  cut.found = true;
+  cut.face_height = stand_height;
+  cut.cut_height = stand_height;
+  cut.roof_top = stand_height;
+  const std::vector<double>& area = profile.area_mm2;
+  if (area.empty() || !(profile.step > 0.0)) return cut;
+  // The first bin whose cells (centres) the cut keeps.
+  const double first_value = std::ceil((stand_height - profile.base_height) / profile.step - 0.5);
+  if (first_value >= static_cast<double>(area.size())) return cut;
+  const auto first = static_cast<std::size_t>(std::max(0.0, first_value));
+  const std::size_t search_end =
+      std::min(area.size(), first + 1 + static_cast<std::size_t>(std::ceil(neck_search_mm / profile.step)));
+  double narrowest = area[first];
+  for (std::size_t b = first; b < search_end; ++b) narrowest = std::min(narrowest, area[b]);
+  std::size_t neck = first;
+  while (neck < search_end && area[neck] > neck_tolerance * narrowest) ++neck;
+  // Two cells of margin: at the neck the section is still up to neck_tolerance of the tool's.
+  if (neck < search_end) neck = std::min(search_end, neck + 2);
+  cut.roof_top = std::max(stand_height, profile.base_height + static_cast<double>(neck) * profile.step);
   return cut;
 }
 

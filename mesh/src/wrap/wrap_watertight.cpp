@@ -345,6 +345,17 @@ TriangleMesh run_wrap(const WrapInput& in, const WrapOptions& options, WrapRepor
     report.problems.push_back("decimation made the surface intersect itself: remeshed to the budget instead");
     result = sm;
     remesh(result, std::sqrt(mesh_area(sm) / (0.8 * static_cast<double>(options.max_triangles) * std::sqrt(3.0) / 4.0)));
+    if (intersects_itself(result)) {
+      // Remeshing can fold thin parts too. The wrap itself is free of self-intersections by
+      // construction, so decimate it alone, and keep it whole (over the budget) if that folds.
+      report.problems.push_back("remeshing to the budget made the surface intersect itself: decimated the wrap instead");
+      result = sm;
+      decimate(result, options.max_triangles);
+      if (intersects_itself(result)) {
+        report.problems.push_back("decimating the wrap made it intersect itself: kept the wrap over the budget");
+        result = sm;
+      }
+    }
   }
 
   if (options.compensate_offset) {
@@ -371,8 +382,10 @@ TriangleMesh run_wrap(const WrapInput& in, const WrapOptions& options, WrapRepor
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (report_out) *report_out = report;
   if (!report.qa.qa.passes()) {
-    throw Error(fmt::format("wrap: the wrapped mesh {} even after repair; try a larger alpha_mm than {:.3f} mm.",
-                            qa_problems.empty() ? "fails QA" : qa_problems.front(), report.alpha_mm));
+    std::string steps;
+    for (const auto& p : report.problems) steps += (steps.empty() ? "" : "; ") + p;
+    throw Error(fmt::format("wrap: the wrapped mesh {} even after repair ({}); try a larger alpha_mm than {:.3f} mm.",
+                            qa_problems.empty() ? "fails QA" : qa_problems.front(), steps, report.alpha_mm));
   }
   return mesh;
 }
