@@ -8,9 +8,9 @@ target_link_libraries(ttool_scan_bench PRIVATE ttool::scan ttool::scale CLI11::C
 target_compile_definitions(ttool_scan_bench PRIVATE TTOOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" TTOOL_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
 # Synthetic captures of catalogue tools through the whole `ttool scan`.
-add_executable(ttool_scan_capture_bench capture_bench.cpp capture_eval.cpp ${bench_common})
+add_executable(ttool_scan_capture_bench capture_bench.cpp capture_eval.cpp mesh_clip.cpp ${bench_common})
 target_include_directories(ttool_scan_capture_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/bench/common)
-target_link_libraries(ttool_scan_capture_bench PRIVATE ttool::scan ttool::scale CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(ttool_scan_capture_bench PRIVATE ttool::scan ttool::mesh ttool::scale CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(ttool_scan_capture_bench PRIVATE TTOOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TTOOL_BINARY_DIR="${CMAKE_BINARY_DIR}" TTOOL_EXE="$<TARGET_FILE:ttool>")
 add_dependencies(ttool_scan_capture_bench ttool)

@@ -1,7 +1,9 @@
 // Synthetic captures of catalogue tools (rendered with TTool's lens on a 4:3 sensor) through the
 // whole `ttool scan`: registered photos, the scale error against the renderer's exact cameras,
-// the camera-centre error in the board frame, and the wall time. With --mesh (once the mesh stage
-// has landed) also the scanned model against the catalogue model. docs/benchmarks.md records it.
+// the camera-centre error in the board frame, and the wall time. With --mesh the same `ttool scan`
+// goes on into a scratch library (--tool, with the stand's height and the shank's depth in it as a
+// user measures them) and the library model is scored against the catalogue model: silhouette
+// IoU over 100 views of TTool's camera, Chamfer, length and diameter. docs/benchmarks.md records it.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -30,7 +32,28 @@ struct Settings {
   std::string data;
   std::string extra_scan_args;
   bool rerender = false;
+  bool mesh = false;
+  // The stand of the capture recipe: what a user would measure with a calliper and give to
+  // `ttool scan` (--stand-height, --hidden-length). The renderer uses the same numbers.
+  double stand_height_mm = 30.0;
+  double stand_insert_mm = 25.0;
 };
+
+// Runs `command`, its output to `log`; returns the exit code.
+int run(const std::string& command, const fs::path& log) {
+  const std::string line = fmt::format("{} > '{}' 2>&1", command, log.string());
+  return std::system(line.c_str());
+}
+
+// The last line of a log that starts with "error:", for the table when a scan fails.
+std::string last_error(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, error = "see " + log.string();
+  while (std::getline(in, line)) {
+    if (line.rfind("error:", 0) == 0) error = line.substr(6);
+  }
+  return error;
+}
 
 void run_or_throw(const std::string& command, const fs::path& log) {
   const std::string line = fmt::format("{} > '{}' 2>&1", command, log.string());
@@ -83,12 +106,13 @@ capture:
 {rings}  distance_mm: [380, 460]
   aim_jitter_mm: 8
   roll_jitter_deg: 2
-  stand_height_mm: 30
-  stand_insert_mm: 25
+  stand_height_mm: {stand_height}
+  stand_insert_mm: {stand_insert}
 )",
                      fmt::arg("count", count * static_cast<int>(s.tools.size())), fmt::arg("tools", tools),
                      fmt::arg("data", s.data), fmt::arg("w", s.width), fmt::arg("h", s.height),
-                     fmt::arg("spp", s.spp), fmt::arg("board", board_yaml), fmt::arg("rings", rings));
+                     fmt::arg("spp", s.spp), fmt::arg("board", board_yaml), fmt::arg("rings", rings),
+                     fmt::arg("stand_height", s.stand_height_mm), fmt::arg("stand_insert", s.stand_insert_mm));
 }
 
 }  // namespace
@@ -105,8 +129,23 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--data", s.data, "shared/data folder (default: $TTOOL_REAL_DATA, else ../shared/data)");
   app.add_option("--scan-args", s.extra_scan_args, "Extra arguments for every `ttool scan`");
+  std::string extra_mesh_args;
+  app.add_option("--mesh-args", extra_mesh_args, "With --mesh: extra mesh-stage arguments (e.g. \"--voxel 0.5\")");
   app.add_option("--ttool", ttool_exe, "The ttool executable")->capture_default_str();
   app.add_flag("--rerender", s.rerender, "Render again even when the renders exist");
+  app.add_flag("--mesh", s.mesh,
+               "Go on into a scratch library (ttool scan --tool) and score the model against the catalogue's");
+  bool reuse_cameras = false;
+  app.add_flag("--reuse-cameras", reuse_cameras,
+               "With --mesh: run only `ttool mesh` on each tool's scan folder from an earlier run (its time is then the "
+               "mesh stage's, not the whole scan's)");
+  bool oracle_masks = false;
+  app.add_flag("--oracle-masks", oracle_masks,
+               "Diagnostic, with --mesh: give the renderer's exact tool masks as the user's masks, to separate the "
+               "silhouettes' error from the rest (never a result: ground truth as input)");
+  int iou_views = 100;
+  app.add_option("--iou-views", iou_views, "Random views of TTool's camera for the silhouette IoU (--mesh)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (quick) {
     s.width = 640;
@@ -160,6 +199,14 @@ int main(int argc, char** argv) {
     }
 
     std::vector<ttool::bench::CaptureRow> rows;
+    std::vector<ttool::bench::MeshRow> mesh_rows;
+    const fs::path scan_library = work / (oracle_masks ? "scan_library_oracle" : "scan_library");
+    ttool::bench::MeshScoring scoring;
+    scoring.views = iou_views;
+    scoring.hidden_length_mm = s.stand_insert_mm;
+    if (s.mesh) {
+      scoring.camera = ttool::read_opencv_camera_yaml(fs::path(s.data) / "ttool" / "calibration_orange_A_1280_720_r.yml");
+    }
     for (std::size_t k = 0; k < s.tools.size(); ++k) {
       const fs::path scene = renders / "capture" / fmt::format("{:06d}", k);
       const ttool::SparseModel truth = ttool::read_sparse_model(scene / "sparse_gt");
@@ -167,15 +214,52 @@ int main(int argc, char** argv) {
       const fs::path calib = work / fmt::format("camera_{:06d}.yml", k);
       ttool::write_opencv_camera_yaml(truth.cameras.begin()->second, calib);
       const fs::path out = work / ("scan_" + s.tools[k]);
-      fs::remove_all(out);
+      const bool reuse = reuse_cameras && s.mesh && fs::exists(out / "scan.json") && fs::exists(out / "sparse");
+      if (!reuse) fs::remove_all(out);
+      std::string mesh_args;
+      if (s.mesh) {
+        mesh_args = fmt::format("--tool {} --library '{}' --overwrite --stand-height {} --hidden-length {} {}", s.tools[k],
+                                scan_library.string(), s.stand_height_mm, s.stand_insert_mm, extra_mesh_args);
+      }
+      if (s.mesh && oracle_masks) {
+        // The renderer's full tool silhouette of image i of scene k is bop/train_pbr/<k>/mask/<i>_000000.png.
+        const fs::path masks = work / ("oracle_masks_" + s.tools[k]);
+        fs::create_directories(masks);
+        for (const auto& entry : fs::directory_iterator(scene / "images")) {
+          const std::string name = entry.path().filename().string();
+          const fs::path truth_mask = renders / "bop" / "train_pbr" / fmt::format("{:06d}", k) / "mask" /
+                                      fmt::format("{}_000000.png", entry.path().stem().string());
+          fs::copy_file(truth_mask, masks / (name + ".png"), fs::copy_options::overwrite_existing);
+        }
+        mesh_args += fmt::format(" {} '{}'", reuse ? "--masks" : "--tool-masks", masks.string());
+      }
+      const fs::path log = work / "logs" / ((oracle_masks ? "oracle_scan_" : "scan_") + s.tools[k] + ".log");
+      const std::string command =
+          reuse ? fmt::format("'{}' mesh '{}' {}", ttool_exe, out.string(), mesh_args)
+                : fmt::format("'{}' scan '{}' --board '{}' --camera '{}' --out '{}' --no-progress {} {}", ttool_exe,
+                              (scene / "images").string(), (scene / "board.yaml").string(), calib.string(),
+                              out.string(), mesh_args, s.extra_scan_args);
       const auto start = std::chrono::steady_clock::now();
-      run_or_throw(fmt::format("'{}' scan '{}' --board '{}' --camera '{}' --out '{}' --no-progress {}", ttool_exe,
-                               (scene / "images").string(), (scene / "board.yaml").string(), calib.string(),
-                               out.string(), s.extra_scan_args),
-                   work / "logs" / ("scan_" + s.tools[k] + ".log"));
+      const int code = run(command, log);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      // A mesh-stage failure still leaves the cameras to score; a camera failure does not.
+      if (code != 0 && !(s.mesh && fs::exists(out / "scan.json"))) {
+        throw ttool::Error(fmt::format("`{}` failed; its output is in {}.", command, log.string()));
+      }
       rows.push_back(ttool::bench::evaluate_capture(s.tools[k], truth, out, seconds));
       ttool::bench::print_capture_row(rows.back());
+      if (s.mesh) {
+        if (code == 0) {
+          mesh_rows.push_back(ttool::bench::evaluate_mesh(s.tools[k], lib, scan_library, out, scoring, seconds));
+        } else {
+          ttool::bench::MeshRow failed;
+          failed.tool = s.tools[k];
+          failed.failure = last_error(log);
+          failed.seconds = seconds;
+          mesh_rows.push_back(failed);
+        }
+        ttool::bench::print_mesh_row(mesh_rows.back());
+      }
       std::fflush(stdout);
     }
     ttool::bench::print_capture_table(rows, fmt::format("{} photos of {}x{} per tool, {} spp", [&] {
@@ -183,6 +267,12 @@ int main(int argc, char** argv) {
       for (int v : s.ring_views) n += v;
       return n;
     }(), s.width, s.height, s.spp));
+    if (s.mesh) {
+      ttool::bench::print_mesh_table(
+          mesh_rows, fmt::format("mesh stage, --stand-height {} --hidden-length {}; IoU over {} views of TTool's "
+                                 "camera (calibration_orange_A_1280_720_r.yml)",
+                                 s.stand_height_mm, s.stand_insert_mm, scoring.views));
+    }
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -8,6 +8,11 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "mesh_clip.hpp"
+#include "ttool/core/library.hpp"
+#include "ttool/core/mesh_io.hpp"
+#include "ttool/mesh/canonical_frame.hpp"
+#include "ttool/mesh/mesh_compare.hpp"
 #include "ttool/scale/similarity.hpp"
 
 namespace ttool::bench {
@@ -60,6 +65,87 @@ void print_capture_table(const std::vector<CaptureRow>& rows, const std::string&
     std::printf("| %s | %zu/%zu | %+.3f %% | +-%.3f %% | %.2f | %d | %.3f | %.0f |\n", r.tool.c_str(), r.registered,
                 r.photos, r.scale_error_pct, r.scan_ci_half_pct, r.centre_error_mm, r.corners_used, r.board_rms_mm,
                 r.seconds);
+  }
+}
+
+MeshRow evaluate_mesh(const std::string& tool, const std::filesystem::path& truth_library,
+                      const std::filesystem::path& scan_library, const std::filesystem::path& scan_dir,
+                      const MeshScoring& scoring, double seconds) {
+  MeshRow row;
+  row.tool = tool;
+  row.seconds = seconds;
+  const ToolLibrary scanned_lib = ToolLibrary::open(scan_library);
+  const ToolLibrary truth_lib = ToolLibrary::open(truth_library);
+  const TriangleMesh scanned = read_mesh(scanned_lib.model_path(tool));
+  const TriangleMesh truth = read_mesh(truth_lib.model_path(tool));
+  row.triangles = scanned.faces.size();
+  if (std::ifstream in(scan_dir / "mesh.json"); in) {
+    row.stand_cut_mm = nlohmann::json::parse(in).value("stand_cut_height_mm", 0.0);
+  }
+  mesh::CompareOptions compare;
+  compare.shape = mesh::tool_shape_of_id(tool);
+  compare.clip = true;
+  Eigen::Vector3d cut_normal = Eigen::Vector3d::UnitZ();
+  double cut_offset = scoring.hidden_length_mm;
+  if (compare.shape == mesh::ToolShape::disc) {
+    // The scan's x is up in the blade plane; the slot hid the rim below centre - (R - depth).
+    double radius = 0.0;
+    for (const auto& v : truth.vertices) radius = std::max(radius, std::hypot(v.x(), v.y()));
+    cut_offset = -(radius - scoring.hidden_length_mm);
+    // A first comparison finds the alignment that says where the scan's up lies on the truth.
+    mesh::CompareOptions first = compare;
+    first.clip = false;
+    const auto rough = mesh::compare_meshes(scanned, truth, first);
+    cut_normal = rough.alignment.linear() * Eigen::Vector3d::UnitX();
+  }
+  compare.clip_normal = cut_normal;
+  compare.clip_offset_mm = cut_offset + 1.0;  // a millimetre of margin over the scan's flat cut
+  const mesh::MeshComparison c = mesh::compare_meshes(scanned, truth, compare);
+  row.chamfer_mm = c.chamfer_mm;
+  row.hausdorff_mm = c.hausdorff_mm;
+  row.length_error_mm = c.length_error_mm;
+  row.diameter_error_mm = c.diameter_error_mm;
+  row.scanned_length_mm = c.scanned_length_mm;
+  row.truth_length_mm = c.truth_length_mm;
+  row.scanned_diameter_mm = c.scanned_diameter_mm;
+  row.truth_diameter_mm = c.truth_diameter_mm;
+  const TriangleMesh visible_truth = clip_with_cap(truth, cut_normal, cut_offset);
+  const TriangleMesh aligned = mesh::transformed_mesh(scanned, c.alignment);
+  const mesh::SilhouetteIoU iou = mesh::silhouette_iou(aligned, visible_truth, *scoring.camera, scoring.views, 1);
+  row.iou_mean = iou.mean;
+  row.iou_min = iou.min;
+  row.iou_stored_mean = mesh::silhouette_iou(scanned, visible_truth, *scoring.camera, scoring.views, 1).mean;
+  row.ok = true;
+  return row;
+}
+
+void print_mesh_row(const MeshRow& r) {
+  if (!r.ok) {
+    std::printf("%-30s no model: %s\n", r.tool.c_str(), r.failure.c_str());
+    return;
+  }
+  std::printf("%-30s IoU %.4f (min %.4f, as stored %.4f)  Chamfer %.3f mm (Hausdorff %.2f)  length %.2f vs %.2f "
+              "(%+.2f) mm  diameter %.2f vs %.2f (%+.2f) mm  cut %.2f mm  %zu triangles  %.0f s\n",
+              r.tool.c_str(), r.iou_mean, r.iou_min, r.iou_stored_mean, r.chamfer_mm, r.hausdorff_mm,
+              r.scanned_length_mm, r.truth_length_mm, r.length_error_mm, r.scanned_diameter_mm, r.truth_diameter_mm,
+              r.diameter_error_mm, r.stand_cut_mm, r.triangles, r.seconds);
+}
+
+void print_mesh_table(const std::vector<MeshRow>& rows, const std::string& setup) {
+  std::printf("\n%s; goal: IoU >= 0.98, Chamfer <= 0.3 mm, |length|, |diameter| error <= 0.2 mm, <= 300 s for 40 "
+              "photos of 1600x1200\n\n",
+              setup.c_str());
+  std::printf("| tool | silhouette IoU mean (min) | IoU as stored | Chamfer (mm) | Hausdorff (mm) | length error (mm) | "
+              "diameter error (mm) | stand cut (mm) | ttool scan (s) |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (const MeshRow& r : rows) {
+    if (!r.ok) {
+      std::printf("| %s | no model: %s | | | | | | | %.0f |\n", r.tool.c_str(), r.failure.c_str(), r.seconds);
+      continue;
+    }
+    std::printf("| %s | %.4f (%.4f) | %.4f | %.3f | %.2f | %+.2f (%.2f vs %.2f) | %+.2f (%.2f vs %.2f) | %.2f | %.0f |\n",
+                r.tool.c_str(), r.iou_mean, r.iou_min, r.iou_stored_mean, r.chamfer_mm, r.hausdorff_mm,
+                r.length_error_mm, r.scanned_length_mm, r.truth_length_mm, r.diameter_error_mm, r.scanned_diameter_mm,
+                r.truth_diameter_mm, r.stand_cut_mm, r.seconds);
   }
 }
 
