@@ -73,6 +73,12 @@ int newton_step(const Camera& camera, const std::vector<Line>& lines, const Trac
     H(5, 5) += config.axial_hold_weight;
     g(5) += config.axial_hold_weight * offset.z();
   }
+  if (prior.mount != nullptr) {
+    // The axial offset from the mount, in the current model frame: after the step it is o + v_z.
+    const Eigen::Vector3d offset = R.transpose() * (T.translation() - prior.mount->translation());
+    H(5, 5) += config.mount_axial_weight;
+    g(5) += config.mount_axial_weight * offset.z();
+  }
   const Vector6d theta = -H.ldlt().solve(g);
   if (!theta.allFinite()) return 0;
   Eigen::Vector3d omega = theta.head<3>(), v = theta.tail<3>();

@@ -30,6 +30,9 @@ struct StepPrior {
   // True while the bit is partly hidden (too few lines see the contour): the lines at the tip end
   // are left out and the axial translation is held to `prediction`.
   bool partly_hidden = false;
+  // The mount pose (the mean of the TRACK poses): the axial translation is held to it with
+  // config.mount_axial_weight. Null until the tracker has one, or when the weight is 0.
+  const Pose* mount = nullptr;
 };
 
 // A line of the tip end: its contour normal points along the tool axis (+z, the canonical frame),
@@ -42,7 +45,8 @@ double line_weight(const Line& line, const TrackerConfig& config, const StepPrio
 
 // One step on the lines' contour distributions in the model frame, T ← T · exp([ω, v]): minimises
 // Σ w_i ρ((d_i − μ_i) / σ_i) + θᵀΛθ + λ_axial (a + v_z)², with ρ Tukey's biweight, Λ the Tikhonov
-// damping of the step and a the axial offset of T from the prediction (only while partly hidden).
+// damping of the step, a the axial offset of T from the prediction (only while partly hidden) and,
+// with a mount pose, + λ_mount (o + v_z)², o the axial offset of T from the mount.
 // A step that is not finite is not applied. Returns the number of lines that carried weight.
 int newton_step(const Camera& camera, const std::vector<Line>& lines, const TrackerConfig& config, const StepPrior& prior,
                 Pose& T);

@@ -2,7 +2,9 @@
 #include "ttool/track/tracker.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "color_histograms.hpp"
@@ -36,6 +38,9 @@ void check_config(const TrackerConfig& c) {
   if (!(c.tukey_cutoff_sigmas >= 0.0)) fail("tukey_cutoff_sigmas must be >= 0 (0 switches it off)");
   if (!(c.partly_hidden_below >= 0.0 && c.partly_hidden_below <= 1.0)) fail("partly_hidden_below must lie in [0, 1]");
   if (!(c.axial_hold_weight >= 0.0)) fail("axial_hold_weight must be >= 0");
+  if (!(c.mount_axial_weight >= 0.0)) fail("mount_axial_weight must be >= 0 (0 switches the mount prior off)");
+  if (!(c.mount_learning_rate > 0.0 && c.mount_learning_rate <= 1.0)) fail("mount_learning_rate must lie in (0, 1]");
+  if (c.mount_warmup_frames < 0) fail("mount_warmup_frames must be >= 0");
   const int b = c.histogram_bins;
   if (b < 2 || b > 64 || (b & (b - 1)) != 0) fail("histogram_bins must be a power of two from 2 to 64");
   if (!(c.learning_rate_foreground >= 0.0 && c.learning_rate_foreground <= 1.0) ||
@@ -74,6 +79,35 @@ struct Tracker::State {
   // True once the colour statistics have learnt from a TRACK frame: they are then never relearnt
   // from scratch at an unconfirmed pose (that would teach them an occluder).
   bool colours_confirmed = false;
+  // The mount pose: the mean of the TRACK poses since the last pose given from outside, a running
+  // mean once there are many (TrackerConfig::mount_learning_rate).
+  std::optional<Pose> mount;
+  int mount_frames = 0;
+  int tracked_since_outside_pose = 0;
+
+  void forget_mount() {
+    mount.reset();
+    tracked_since_outside_pose = 0;
+  }
+
+
+  void update_mount(const Pose& tracked) {
+    // The first TRACK frames after a pose from outside are still converging from it (the
+    // lines do see the axial position from some views): the mean starts after them.
+    if (++tracked_since_outside_pose <= config.mount_warmup_frames) return;
+    if (!mount) {
+      mount_frames = 1;
+      mount = tracked;
+      return;
+    }
+    ++mount_frames;
+    const double rate = std::max(config.mount_learning_rate, 1.0 / mount_frames);
+    const Eigen::Quaterniond from(mount->linear()), to(tracked.linear());
+    Pose next = *mount;
+    next.linear() = from.slerp(rate, to).normalized().toRotationMatrix();
+    next.translation() = (1.0 - rate) * mount->translation() + rate * tracked.translation();
+    mount = next;
+  }
 
   const View& view_for(const Pose& T) const {
     const Eigen::Vector3d camera_in_model = -(T.linear().transpose() * T.translation());
@@ -198,6 +232,7 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
   Pose refined = s.pose;
   StepPrior prior;
   prior.prediction = s.pose;
+  if (s.mount && s.config.mount_axial_weight > 0.0) prior.mount = &*s.mount;
   const int rounds = s.acquiring ? s.config.acquisition_rounds : 1;
   for (int round = 0; round < rounds; ++round) {
     for (int scale : s.config.segment_scales) {
@@ -220,6 +255,7 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
     result.status = TrackStatus::reset;
     s.pose = s.initial_pose;
     s.acquiring = true;
+    s.forget_mount();
   } else if (result.score < s.config.freeze_below) {
     result.status = TrackStatus::freeze;
   } else {
@@ -227,6 +263,7 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
     s.pose = refined;
     s.acquiring = false;
     s.colours_confirmed = true;
+    s.update_mount(s.pose);
     s.learn_colours(bgr, s.pose, false);
   }
   result.pose = s.pose;
@@ -245,12 +282,14 @@ void Tracker::set_pose(const Pose& pose) {
   if (!finite_pose(pose)) throw Error("A tracker pose has non-finite entries; give a valid T_cm.");
   state_->pose = pose;
   state_->acquiring = true;
+  state_->forget_mount();
 }
 
 void Tracker::reset() {
   state_->pose = state_->initial_pose;
   state_->acquiring = true;
   state_->colours_confirmed = false;
+  state_->forget_mount();
   state_->histograms.clear();
 }
 
@@ -262,12 +301,14 @@ void Tracker::nudge_translation(Axis camera_axis, double millimetres) {
   PoseInput input(state_->pose, state_->model.centre_mm);
   input.translate(camera_axis, millimetres);
   state_->pose = input.pose();
+  state_->forget_mount();  // the user corrects the pose: the old mount would pull it back
 }
 
 void Tracker::nudge_rotation(Axis model_axis, double degrees) {
   PoseInput input(state_->pose, state_->model.centre_mm);
   input.rotate(model_axis, degrees);
   state_->pose = input.pose();
+  state_->forget_mount();
 }
 
 std::vector<Eigen::Vector2d> Tracker::projected_contour() const {

@@ -85,11 +85,12 @@ void apply_setting(track::TrackerConfig& config, const std::string& setting) {
       {"partly_hidden_below", &config.partly_hidden_below}, {"axial_hold_weight", &config.axial_hold_weight},
       {"learning_rate_foreground", &config.learning_rate_foreground},
       {"learning_rate_background", &config.learning_rate_background},
-      {"histogram_line_length_px", &config.histogram_line_length_px}};
+      {"histogram_line_length_px", &config.histogram_line_length_px},
+      {"mount_axial_weight", &config.mount_axial_weight}, {"mount_learning_rate", &config.mount_learning_rate}};
   const std::map<std::string, int*> integers = {
       {"newton_steps_per_pass", &config.newton_steps_per_pass}, {"acquisition_rounds", &config.acquisition_rounds},
       {"function_length", &config.function_length}, {"distribution_length", &config.distribution_length},
-      {"histogram_bins", &config.histogram_bins}};
+      {"histogram_bins", &config.histogram_bins}, {"mount_warmup_frames", &config.mount_warmup_frames}};
   if (eq == std::string::npos) throw Error(fmt::format("--set {} has no `=`; write e.g. --set axial_hold_weight=500.", setting));
   const std::string value = setting.substr(eq + 1);
   try {

@@ -65,6 +65,21 @@ struct TrackerConfig {
   double partly_hidden_below = 0.45;
   double axial_hold_weight = 1000.0;
 
+  // The mount (issue 7). The camera is fixed on the power tool and the bit in its chuck, so the
+  // true pose stays within the mount's vibration of one mean pose, while the image pins the
+  // translation along a bit's axis only weakly (the camera looks along it): frame by frame that
+  // translation random-walks by millimetres. The mount pose is the mean of the TRACK poses since
+  // the last pose given from outside, after a warm-up (a running mean of rate `mount_learning_rate` once there
+  // are more than 1 / rate of them); every step holds the axial translation (model z) to it with
+  // `mount_axial_weight` px² per mm², like the Tikhonov weights: weak against lines that see the
+  // tip, decisive where none do. Off (0) by default: on the benchmark its gain was within the
+  // run-to-run spread and, without the warm-up, it kept the lock-on error (docs/tracker.md).
+  double mount_axial_weight = 0.0;
+  double mount_learning_rate = 0.05;
+  // TRACK frames after a pose given from outside that do not enter the mean: the refiner is still
+  // converging from the user's rough pose, and the mean must not hold what it has not corrected.
+  int mount_warmup_frames = 15;
+
   // Colour statistics: RGB histograms with this many bins per channel (a power of two), learnt
   // from pixels along the lines after each tracked frame.
   int histogram_bins = 16;

@@ -1,0 +1,88 @@
+// Issue 7: the mount prior. The camera is fixed on the tool, so a translation along the bit's
+// axis that the lines cannot see must go back to the mount pose instead of staying wherever
+// noise left it; in the directions the lines do see, the prior must not move the pose.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "../../track/src/pose_update.hpp"
+#include "ttool/core/camera.hpp"
+
+namespace {
+
+using namespace ttool;
+using namespace ttool::track;
+
+Camera test_camera() { return Camera::pinhole(640, 480, 500.0, 500.0, 320.0, 240.0); }
+
+// A cylinder of radius 5 along model z, 30 to 90 mm, seen from the side 200 mm away: contour
+// lines on its two sides only (normals ±x), so they see x but not z. Each line's contour sits
+// exactly where the model at `truth` projects it.
+std::vector<Line> side_lines(const Camera& camera, const Pose& truth, const Pose& current) {
+  std::vector<Line> lines;
+  for (int side = -1; side <= 1; side += 2) {
+    for (double z = 30.0; z <= 90.0; z += 5.0) {
+      Line line;
+      line.position_model = Eigen::Vector3d(5.0 * side, 0.0, z);
+      line.normal_model = Eigen::Vector3d(side, 0.0, 0.0);
+      const auto at_truth = camera.project(truth * line.position_model);
+      const auto at_current = camera.project(current * line.position_model);
+      line.geometry.centre = *at_current;
+      line.geometry.normal = Eigen::Vector2d(side, 0.0);
+      line.distribution.mean_px = line.geometry.normal.dot(*at_truth - *at_current);
+      line.distribution.variance_px2 = 0.25;
+      line.contour_probability = 1.0;
+      lines.push_back(line);
+    }
+  }
+  return lines;
+}
+
+Pose side_view() {
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(-0.5 * M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();  // model z -> camera y
+  T.translation() = Eigen::Vector3d(0.0, -60.0, 200.0);
+  return T;
+}
+
+// Model-frame offset of `a` from `b`.
+Eigen::Vector3d offset(const Pose& a, const Pose& b) { return b.linear().transpose() * (a.translation() - b.translation()); }
+
+Pose run_steps(const Camera& camera, const Pose& truth, Pose T, const TrackerConfig& config, const Pose* mount) {
+  StepPrior prior;
+  prior.prediction = T;
+  prior.mount = mount;
+  for (int i = 0; i < 20; ++i) newton_step(camera, side_lines(camera, truth, T), config, prior, T);
+  return T;
+}
+
+TEST(MountPrior, AnUnseenAxialOffsetGoesBackToTheMount) {
+  const Camera camera = test_camera();
+  const Pose truth = side_view();
+  Pose start = truth;
+  start.translation() += truth.linear() * Eigen::Vector3d(0.0, 0.0, 3.0);  // 3 mm along the axis
+  TrackerConfig config;
+  config.tukey_cutoff_sigmas = 0.0;  // the lines are exact; the robust weights are not under test
+  const Pose without = run_steps(camera, truth, start, config, nullptr);
+  config.mount_axial_weight = 200.0;
+  const Pose with = run_steps(camera, truth, start, config, &truth);
+  // The side lines cannot see z: without the prior 3 mm stay (only the Tikhonov damping acts).
+  EXPECT_NEAR(offset(without, truth).z(), 3.0, 0.05);
+  EXPECT_LT(std::abs(offset(with, truth).z()), 0.01) << "axial offset left with the mount prior";
+}
+
+TEST(MountPrior, DoesNotPullWhatTheLinesSee) {
+  const Camera camera = test_camera();
+  const Pose truth = side_view();
+  // The mount is 2 mm off across the axis (x), which the lines see: they must win.
+  Pose mount = truth;
+  mount.translation() += truth.linear() * Eigen::Vector3d(2.0, 0.0, 0.0);
+  TrackerConfig config;
+  config.tukey_cutoff_sigmas = 0.0;  // a 2 mm offset is 10 sigma: Tukey's cut would drop every line
+  config.mount_axial_weight = 200.0;
+  const Pose T = run_steps(camera, truth, mount, config, &mount);
+  EXPECT_LT(std::abs(offset(T, truth).x()), 0.01) << "the lines see x; the mount must not hold it";
+}
+
+}  // namespace
