@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "bench_machine.hpp"
@@ -124,6 +125,11 @@ int main(int argc, char** argv) {
   std::string ttool_exe = TTOOL_EXE;
   app.add_flag("--quick", quick, "24 photos of 640x480 at 8 spp (a smoke run); default 40 of 1600x1200");
   app.add_option("--tools", s.tools, "Catalogue tool ids, one capture each")->delimiter(',')->capture_default_str();
+  std::vector<std::string> mesh_tools;
+  app.add_option("--mesh-tool", mesh_tools,
+                 "ID=FILE: a tool that is not in the catalogue, imported with `library add-mesh FILE --id ID "
+                 "--units m` (e.g. a real scanned mesh); list its ID in --tools too")
+      ->allow_extra_args(false);
   app.add_option("--spp", s.spp, "Samples per pixel of the renders")->capture_default_str();
   app.add_option("--work", s.work, "Scratch folder (renders are reused when their recipe is unchanged)")
       ->capture_default_str();
@@ -167,8 +173,20 @@ int main(int argc, char** argv) {
     // What a user has: the library's catalogue tools (ground truth for scoring), a printed board,
     // and the photos. The renders are the photos.
     const fs::path lib = work / "truth_library";
+    std::map<std::string, std::string> imported;
+    for (const auto& item : mesh_tools) {
+      const auto eq = item.find('=');
+      if (eq == std::string::npos) throw ttool::Error(fmt::format("--mesh-tool {} has no `=`; write ID=FILE.", item));
+      imported[item.substr(0, eq)] = fs::absolute(item.substr(eq + 1)).string();
+    }
     for (const auto& id : s.tools) {
       if (fs::exists(lib / id / "tool.json")) continue;
+      if (auto m = imported.find(id); m != imported.end()) {
+        run_or_throw(fmt::format("'{}' library add-mesh '{}' --id {} --units m --library '{}'", ttool_exe, m->second, id,
+                                 lib.string()),
+                     work / "logs" / ("add_" + id + ".log"));
+        continue;
+      }
       run_or_throw(fmt::format("'{}' library add-parametric {} --toolset '{}' --library '{}' --no-tracker-model",
                                ttool_exe, id, (fs::path(TTOOL_SOURCE_DIR) / "recipes/toolsets/ttool-paper.yaml").string(),
                                lib.string()),
