@@ -29,6 +29,14 @@ double tukey_weight(double r, double c) {
   return s * s;
 }
 
+// Holds the translation along the tool axis to `reference`: + weight (o + v_z)², o the axial
+// offset of T from it in the current model frame (the step's frame).
+void add_axial_hold(const Pose& reference, double weight, const Pose& T, Matrix6d& H, Vector6d& g) {
+  const Eigen::Vector3d offset = T.linear().transpose() * (T.translation() - reference.translation());
+  H(5, 5) += weight;
+  g(5) += weight * offset.z();
+}
+
 }  // namespace
 
 bool is_tip_end_line(const Line& line) { return line.normal_model.z() > kTipEndCosine; }
@@ -67,18 +75,9 @@ int newton_step(const Camera& camera, const std::vector<Line>& lines, const Trac
   if (used == 0) return 0;
   H.diagonal().head<3>().array() += config.tikhonov_rotation;
   H.diagonal().tail<3>().array() += config.tikhonov_translation;
-  if (prior.partly_hidden && config.axial_hold_weight > 0.0) {
-    // The axial offset from the prediction, in the current model frame (the step's frame).
-    const Eigen::Vector3d offset = R.transpose() * (T.translation() - prior.prediction.translation());
-    H(5, 5) += config.axial_hold_weight;
-    g(5) += config.axial_hold_weight * offset.z();
-  }
-  if (prior.mount != nullptr) {
-    // The axial offset from the mount, in the current model frame: after the step it is o + v_z.
-    const Eigen::Vector3d offset = R.transpose() * (T.translation() - prior.mount->translation());
-    H(5, 5) += config.mount_axial_weight;
-    g(5) += config.mount_axial_weight * offset.z();
-  }
+  if (prior.partly_hidden && config.axial_hold_weight > 0.0)
+    add_axial_hold(prior.prediction, config.axial_hold_weight, T, H, g);
+  if (prior.mount != nullptr) add_axial_hold(*prior.mount, config.mount_axial_weight, T, H, g);
   const Vector6d theta = -H.ldlt().solve(g);
   if (!theta.allFinite()) return 0;
   Eigen::Vector3d omega = theta.head<3>(), v = theta.tail<3>();

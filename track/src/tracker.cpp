@@ -82,7 +82,6 @@ struct Tracker::State {
   // The mount pose: the mean of the TRACK poses since the last pose given from outside, a running
   // mean once there are many (TrackerConfig::mount_learning_rate).
   std::optional<Pose> mount;
-  int mount_frames = 0;
   int tracked_since_outside_pose = 0;
 
   void forget_mount() {
@@ -90,18 +89,16 @@ struct Tracker::State {
     tracked_since_outside_pose = 0;
   }
 
-
   void update_mount(const Pose& tracked) {
     // The first TRACK frames after a pose from outside are still converging from it (the
     // lines do see the axial position from some views): the mean starts after them.
     if (++tracked_since_outside_pose <= config.mount_warmup_frames) return;
     if (!mount) {
-      mount_frames = 1;
       mount = tracked;
       return;
     }
-    ++mount_frames;
-    const double rate = std::max(config.mount_learning_rate, 1.0 / mount_frames);
+    const int averaged = tracked_since_outside_pose - config.mount_warmup_frames;
+    const double rate = std::max(config.mount_learning_rate, 1.0 / averaged);
     const Eigen::Quaterniond from(mount->linear()), to(tracked.linear());
     Pose next = *mount;
     next.linear() = from.slerp(rate, to).normalized().toRotationMatrix();
@@ -263,7 +260,7 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
     s.pose = refined;
     s.acquiring = false;
     s.colours_confirmed = true;
-    s.update_mount(s.pose);
+    if (s.config.mount_axial_weight > 0.0) s.update_mount(s.pose);
     s.learn_colours(bgr, s.pose, false);
   }
   result.pose = s.pose;
