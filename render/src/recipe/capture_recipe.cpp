@@ -3,6 +3,7 @@
 // World = the board frame (x right, y down the page, z into the board; the board plane is z = 0).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -47,6 +48,14 @@ Eigen::Isometry3d board_from_tool(const Recipe& recipe, const RecipeTool& tool, 
 
 Eigen::Vector3d tool_centre(const Eigen::Isometry3d& board_from_model, const RecipeTool& tool) {
   return board_from_model * tool.bounds.center();
+}
+
+// Clear of the stand and the tool, so that clutter never touches what is scanned.
+double clutter_keep_out_mm(const RecipeTool& tool) {
+  const double stand_half_diagonal = tool.is_disc() ? std::hypot(20.0, 60.0)
+                                                    : std::max(30.0, std::max(tool.bounds.max().x(), tool.bounds.max().y()) + 16.0) * M_SQRT1_2;
+  const double tool_radius = std::max({tool.bounds.max().x(), tool.bounds.max().y(), -tool.bounds.min().x(), -tool.bounds.min().y()});
+  return std::max(stand_half_diagonal, tool_radius) + 25.0;
 }
 
 double scene_spin(const Recipe& recipe, int scene_id) {
@@ -149,6 +158,11 @@ SampledFrame sample_capture_frame(const Recipe& recipe, const RecipeInputs& inpu
   black.roughness = 0.5f;
   stand.material = black;
   frame.scene.objects.push_back(stand);
+
+  // What a user leaves on the table, the same in every photo of the scene.
+  RecipeRandom clutter_rng(scene_seed, "table-clutter");
+  const Eigen::AlignedBox2d page_box(board.page_origin_mm, board.page_origin_mm + board.page_size_mm);
+  add_table_clutter(frame.scene, s.clutter_objects, page_box, 80.0, centre.head<2>(), clutter_keep_out_mm(tool), clutter_rng);
 
   RecipeRandom light_rng(scene_seed, "lighting");
   frame.scene.environment = sample_environment(recipe.lighting, light_rng, kUp, Eigen::Vector3d::UnitX());

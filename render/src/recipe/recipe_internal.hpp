@@ -56,6 +56,11 @@ SceneObject workshop_floor(RecipeRandom& rng);
 // Boxes standing on the floor (benches, crates, stacked timber) within `min_r`…`max_r` of
 // `centre` (world xy).
 void add_clutter(Scene& scene, int count, const Eigen::Vector2d& centre, double min_r, double max_r, RecipeRandom& rng);
+// Small boxes and cylinders (a tape roll, a mug, a pencil case) standing on a table whose plane
+// is z = 0 with z into it (the board frame): every other one on `page`, the rest within `margin`
+// of it; each at least `keep_out` from `centre` and clear of the others.
+void add_table_clutter(Scene& scene, int count, const Eigen::AlignedBox2d& page, double margin, const Eigen::Vector2d& centre,
+                       double keep_out, RecipeRandom& rng);
 // The chuck (drills) holding the tool: a dark cylinder around the model's −z end, unlabelled.
 // How much of a bit's shank the chuck hides (0 for tools without a chuck).
 double chuck_grip_mm(const RecipeTool& tool);

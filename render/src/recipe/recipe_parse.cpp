@@ -200,6 +200,7 @@ void read_capture(MapReader c, CaptureSettings& s) {
   s.stand_insert_mm = c.number("stand_insert_mm", s.stand_insert_mm, 0.0, 500.0);
   if (s.stand_insert_mm > s.stand_height_mm) c.fail("stand_insert_mm", "is deeper than the stand is high; make it at most stand_height_mm");
   if (const auto texture = c.path("table_texture")) s.table_texture = *texture;
+  s.clutter_objects = c.integer("clutter_objects", s.clutter_objects, 0, 20);
   c.finish();
 }
 

@@ -1,6 +1,8 @@
-// Tool finishes, timber, floors, clutter and the chuck: the things around the tool head.
+// Tool finishes, timber, floors, clutter (workshop and table) and the chuck: the things around the tool head.
 #include <cmath>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "recipe_internal.hpp"
 #include "ttool/render/shapes.hpp"
@@ -146,6 +148,45 @@ void add_clutter(Scene& scene, int count, const Eigen::Vector2d& centre, double 
       box.material = cabinet;
     }
     scene.objects.push_back(box);
+  }
+}
+
+void add_table_clutter(Scene& scene, int count, const Eigen::AlignedBox2d& page, double margin, const Eigen::Vector2d& centre,
+                       double keep_out, RecipeRandom& rng) {
+  static const Rgb colours[] = {{0.60f, 0.10f, 0.06f}, {0.10f, 0.25f, 0.60f}, {0.85f, 0.75f, 0.15f},
+                                {0.15f, 0.45f, 0.20f}, {0.75f, 0.75f, 0.72f}, {0.12f, 0.12f, 0.12f}};
+  std::vector<std::pair<Eigen::Vector2d, double>> placed;  // footprint circles
+  for (int i = 0; i < count; ++i) {
+    const bool cylinder = rng.uniform() < 0.5;
+    const Eigen::Vector3d size(rng.uniform(15.0, 70.0), rng.uniform(15.0, 70.0), rng.uniform(8.0, 50.0));
+    const double radius = cylinder ? 0.5 * size.x() : 0.5 * std::hypot(size.x(), size.y());
+    // Every other object on the page itself, where it hides markers.
+    const double grow = i % 2 == 0 ? 0.0 : margin;
+    const Eigen::Vector2d lo = page.min() - Eigen::Vector2d(grow, grow), hi = page.max() + Eigen::Vector2d(grow, grow);
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const Eigen::Vector2d at(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()));
+      bool free = (at - centre).norm() > keep_out + radius;
+      for (const auto& [c, r] : placed) free = free && (at - c).norm() > r + radius + 5.0;
+      if (!free) continue;
+      placed.emplace_back(at, radius);
+      SceneObject object;
+      if (cylinder) {
+        // make_cylinder runs along +z; turned over, it stands on the table.
+        object.mesh = shared(make_cylinder(radius, size.z(), 48));
+        object.world_from_model = Eigen::Translation3d(at.x(), at.y(), 0.0) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+      } else {
+        object.mesh = shared(make_box(size));
+        object.world_from_model = Eigen::Translation3d(at.x(), at.y(), -0.5 * size.z()) *
+                                  Eigen::AngleAxisd(rng.uniform(0.0, M_PI), Eigen::Vector3d::UnitZ());
+      }
+      Diffuse paint;
+      paint.albedo = jitter_colour(colours[rng.index(6)], 0.15, rng);
+      paint.specular = 0.4f;
+      paint.roughness = static_cast<float>(rng.uniform(0.3, 0.8));
+      object.material = paint;
+      scene.objects.push_back(object);
+      break;
+    }
   }
 }
 

@@ -107,6 +107,7 @@ struct CaptureSettings {
   double stand_height_mm = 30.0;      // a block the tool stands in
   double stand_insert_mm = 25.0;      // how deep the shank sits in it
   std::filesystem::path table_texture;  // empty: procedural wood grain
+  int clutter_objects = 0;            // boxes and cylinders on the page and the table round it
 };
 
 struct SequenceSettings {
