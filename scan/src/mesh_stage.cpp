@@ -12,6 +12,7 @@
 #include "ttool/core/error.hpp"
 #include "ttool/core/library.hpp"
 #include "ttool/core/progress.hpp"
+#include "ttool/mesh/parametric/typology_registry.hpp"
 #include "ttool/mesh/mesh_qa.hpp"
 #include "ttool/mesh/point_cloud_fusion.hpp"
 #include "ttool/scale/board_print.hpp"
@@ -75,19 +76,6 @@ mesh::BoardAppearance board_appearance(const scale::Board& board, double dpi = 1
   const Eigen::Vector2d low = -(a.origin_px + Eigen::Vector2d::Constant(0.5)) / a.pixels_per_mm;
   a.page_mm = Eigen::AlignedBox2d(low, low + size);
   return a;
-}
-
-// Tool ids end with their sizes ("auger_drill_bit_20_235"); the typology is what comes before.
-std::string typology_of(const std::string& id) {
-  std::string t = id;
-  while (true) {
-    const auto cut = t.find_last_of('_');
-    if (cut == std::string::npos) break;
-    const std::string tail = t.substr(cut + 1);
-    if (tail.empty() || tail.find_first_not_of("0123456789") != std::string::npos) break;
-    t = t.substr(0, cut);
-  }
-  return t;
 }
 
 struct Photos {
@@ -285,7 +273,8 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
 
   ToolEntry entry;
   entry.id = o.tool_id;
-  entry.typology = typology_of(o.tool_id);
+  // tool_shape_of_id above has checked that the id starts with a known typology.
+  entry.typology = mesh::typology_of_id(o.tool_id)->name;
   entry.nominal_dimensions_mm = {{"length", r.frame.length_mm}, {"diameter", r.frame.diameter_mm}};
   entry.source = ToolSource::scan;
   const auto& s = scan_json["scale"];

@@ -151,6 +151,7 @@ TEST(ScanClutterCli, KilledMeshStageLeavesTheLibraryAndTheRerunDropsTheClutter) 
   r = run_command(ttool_cmd("library validate --library " + quote(library)));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(ttool::ToolLibrary::open(library).ids().size(), 2u);
+  EXPECT_EQ(ttool::ToolLibrary::open(library).get(kTool).typology, "twist_drill_bit");
   // The spade bit is untouched.
   const auto final_tree = tree(library);
   for (const auto& [name, bytes] : before) {

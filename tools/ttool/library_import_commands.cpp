@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "commands.hpp"
 #include "ttool/core/error.hpp"
@@ -11,6 +13,7 @@
 #include "ttool/core/mesh_io.hpp"
 #include "ttool/core/pose.hpp"
 #include "ttool/core/sha256.hpp"
+#include "ttool/mesh/canonical_frame.hpp"
 #include "ttool/mesh/mesh_qa.hpp"
 
 namespace ttool::cli {
@@ -27,7 +30,20 @@ struct AddMeshOptions {
   std::string typology = "unclassified";
   std::string library;
   bool overwrite = false;
+  std::string canonical_tip;  // empty: the file's frame is kept
 };
+
+// "+x" … "-z": the file's axis that points from the end held in the stand or chuck to the tip.
+Eigen::Vector3d parse_axis_direction(const std::string& text) {
+  if (text.size() == 2 && (text[0] == '+' || text[0] == '-') && text[1] >= 'x' && text[1] <= 'z') {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d[text[1] - 'x'] = text[0] == '+' ? 1.0 : -1.0;
+    return d;
+  }
+  throw Error(fmt::format("--canonical-frame {} is not an axis direction; give one of +x -x +y -y +z -z (the file's axis "
+                          "from the held end towards the tip).",
+                          text));
+}
 
 // Unused vertices carry no surface but would stretch the bounding box that the library records
 // and that TTool's initial pose is centred on; dropping them changes nothing else.
@@ -103,6 +119,20 @@ int add_mesh(const AddMeshOptions& o) {
   const LengthUnit unit = parse_length_unit(o.units, "--units");
   const double scale = millimetres_per(unit);
   const std::filesystem::path file(o.file);
+  std::optional<mesh::CanonicalFrameOptions> canonical;
+  if (!o.canonical_tip.empty()) {
+    // The frame the scan and the catalogue give a tool of this typology (docs/canonical-frame.md),
+    // so that an imported model is posed, rendered and scored like the others.
+    canonical.emplace();
+    canonical->up = parse_axis_direction(o.canonical_tip);
+    try {
+      canonical->shape = mesh::tool_shape_of_id(o.typology + "_");
+    } catch (const Error&) {
+      throw Error(fmt::format("--canonical-frame needs a --typology whose frame is defined (docs/canonical-frame.md), not "
+                              "`{}`: e.g. twist_drill_bit, circular_saw_blade or saber_saw_blade.",
+                              o.typology));
+    }
+  }
 
   TriangleMesh mesh = read_mesh(file, scale);
   const std::size_t dropped = drop_unreferenced_vertices(mesh);
@@ -123,6 +153,14 @@ int add_mesh(const AddMeshOptions& o) {
   }
 
   ToolEntry entry;
+  std::optional<mesh::CanonicalFrame> frame;
+  if (canonical) {
+    frame = mesh::canonical_frame(mesh, *canonical);
+    mesh = mesh::transformed_mesh(mesh, frame->canonical_from_input);
+    entry.nominal_dimensions_mm = {{"length", frame->length_mm}, {"diameter", frame->diameter_mm}};
+    std::printf("canonical frame: %s; length %.2f mm, diameter %.2f mm\n", frame->convention.c_str(), frame->length_mm,
+                frame->diameter_mm);
+  }
   entry.id = o.id;
   entry.typology = o.typology;
   entry.source = ToolSource::imported;
@@ -137,7 +175,17 @@ int add_mesh(const AddMeshOptions& o) {
                       {"qa_non_manifold_edges", details.non_manifold_edges},
                       {"qa_non_manifold_vertices", details.non_manifold_vertices},
                       {"qa_connected_components", details.connected_components}};
-  entry.qa = details.qa;
+  entry.qa = frame ? mesh::compute_mesh_qa(mesh) : details.qa;  // the bounding box moved with the frame
+  if (frame) {
+    const Eigen::Matrix4d T = frame->canonical_from_input.matrix();
+    std::vector<double> row_major;
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) row_major.push_back(T(r, c));
+    }
+    entry.provenance["canonical_frame"] = {{"tip_direction_in_file", o.canonical_tip},
+                                           {"convention", frame->convention},
+                                           {"canonical_from_file_mm", row_major}};
+  }
 
   ToolLibrary library = ToolLibrary::create_or_open(o.library);
   const ToolEntry stored = library.add(entry, mesh, o.overwrite);
@@ -158,9 +206,14 @@ void register_library_import_commands(CLI::App& library) {
   command->add_option("--typology", o->typology, "Tool typology, e.g. auger_drill_bit")->capture_default_str();
   command->add_option("--library", o->library, "Library folder (created when missing)")->required();
   command->add_flag("--overwrite", o->overwrite, "Replace a tool with the same id");
+  command->add_option("--canonical-frame", o->canonical_tip,
+                      "Move the model into its typology's frame (docs/canonical-frame.md); the value is the file's axis "
+                      "from the held end to the tip: +x -x +y -y +z -z");
   command->footer(
-      "Example:\n"
-      "  ttool library add-mesh textured_simple_reoriented.obj --id ycb_power_drill --units m --library lib\n");
+      "Examples:\n"
+      "  ttool library add-mesh textured_simple_reoriented.obj --id ycb_power_drill --units m --library lib\n"
+      "  ttool library add-mesh scissors.obj --id saber_saw_blade_scissors --typology saber_saw_blade --units m \\\n"
+      "      --canonical-frame +x --library lib   (posed like a scanned or catalogue blade)\n");
   on_run(command, [o] { return add_mesh(*o); });
 }
 

@@ -39,6 +39,7 @@ struct Options {
   int eval_count = 1100;
   int epochs = 15;
   int size = 96;
+  int width = 16;  // small_resnet's first-stage channels
   int threads = 2;
   int refine_frames = 0;  // 0: every multi-size evaluation image
   std::string real_data;
@@ -146,10 +147,11 @@ int run_benchmark(const Options& o) {
 
   // 2. Train (kept when the model of this count and epoch number exists).
   const fs::path model = cache / ("model_" + std::to_string(o.train_count) + "_e" + std::to_string(o.epochs) + "_s" +
-                                  std::to_string(o.size));
+                                  std::to_string(o.size) + (o.width == 16 ? "" : "_w" + std::to_string(o.width)));
   if (!fs::is_regular_file(model / "model.onnx"))
     run(exe + " train --data " + (cache / "train").string() + " --library " + o.library + " --out " + model.string() +
-        " --epochs " + std::to_string(o.epochs) + " --size " + std::to_string(o.size) + " --threads " + std::to_string(o.threads));
+        " --epochs " + std::to_string(o.epochs) + " --size " + std::to_string(o.size) + " --width " + std::to_string(o.width) +
+        " --threads " + std::to_string(o.threads));
   const nlohmann::json report = nlohmann::json::parse(read_file(model / "per_class_accuracy.json"));
   std::printf("training: %d images (%d validation, split by scene), %d epochs, %.0f s; validation top-1 %.2f%%\n",
               report["train_images"].get<int>(), report["val_images"].get<int>(), o.epochs,
@@ -238,6 +240,7 @@ int main(int argc, char** argv) {
   app.add_option("--eval-count", o.eval_count, "Evaluation renders")->capture_default_str();
   app.add_option("--epochs", o.epochs, "Training epochs")->capture_default_str();
   app.add_option("--size", o.size, "Network input side, px")->capture_default_str();
+  app.add_option("--width", o.width, "small_resnet's first-stage channels (16: 0.31 M parameters, 32: 1.2 M)")->capture_default_str();
   app.add_option("--threads", o.threads, "Render and training threads")->capture_default_str();
   app.add_option("--refine-frames", o.refine_frames, "Refine at most this many evaluation images (0: all)")->capture_default_str();
   app.add_option("--ttool", o.ttool, "The ttool executable (default: this build's)")->capture_default_str();

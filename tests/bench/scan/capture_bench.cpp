@@ -19,6 +19,7 @@
 #include "ttool/core/camera_io.hpp"
 #include "ttool/core/colmap_model.hpp"
 #include "ttool/core/error.hpp"
+#include "ttool/mesh/parametric/typology_registry.hpp"
 
 namespace fs = std::filesystem;
 
@@ -127,8 +128,9 @@ int main(int argc, char** argv) {
   app.add_option("--tools", s.tools, "Catalogue tool ids, one capture each")->delimiter(',')->capture_default_str();
   std::vector<std::string> mesh_tools;
   app.add_option("--mesh-tool", mesh_tools,
-                 "ID=FILE: a tool that is not in the catalogue, imported with `library add-mesh FILE --id ID "
-                 "--units m` (e.g. a real scanned mesh); list its ID in --tools too")
+                 "ID=FILE,TIP: a tool that is not in the catalogue (e.g. a real scanned mesh), imported with "
+                 "`library add-mesh FILE --id ID --units m --typology T --canonical-frame TIP` (T: the typology "
+                 "ID starts with; TIP: the file's axis towards the tip, e.g. +x); list its ID in --tools too")
       ->allow_extra_args(false);
   app.add_option("--spp", s.spp, "Samples per pixel of the renders")->capture_default_str();
   app.add_option("--work", s.work, "Scratch folder (renders are reused when their recipe is unchanged)")
@@ -173,17 +175,26 @@ int main(int argc, char** argv) {
     // What a user has: the library's catalogue tools (ground truth for scoring), a printed board,
     // and the photos. The renders are the photos.
     const fs::path lib = work / "truth_library";
-    std::map<std::string, std::string> imported;
+    struct Imported {
+      std::string file, tip;
+    };
+    std::map<std::string, Imported> imported;
     for (const auto& item : mesh_tools) {
       const auto eq = item.find('=');
-      if (eq == std::string::npos) throw ttool::Error(fmt::format("--mesh-tool {} has no `=`; write ID=FILE.", item));
-      imported[item.substr(0, eq)] = fs::absolute(item.substr(eq + 1)).string();
+      const auto comma = item.rfind(',');
+      if (eq == std::string::npos || comma == std::string::npos || comma < eq) {
+        throw ttool::Error(fmt::format("--mesh-tool {} is not ID=FILE,TIP; write e.g. saber_saw_blade_x=scissors.obj,+x.", item));
+      }
+      imported[item.substr(0, eq)] = {fs::absolute(item.substr(eq + 1, comma - eq - 1)).string(), item.substr(comma + 1)};
     }
     for (const auto& id : s.tools) {
       if (fs::exists(lib / id / "tool.json")) continue;
       if (auto m = imported.find(id); m != imported.end()) {
-        run_or_throw(fmt::format("'{}' library add-mesh '{}' --id {} --units m --library '{}'", ttool_exe, m->second, id,
-                                 lib.string()),
+        // Posed in its typology's frame, as the scan poses it, so the two models compare.
+        const ttool::mesh::Typology* typology = ttool::mesh::typology_of_id(id);
+        if (typology == nullptr) throw ttool::Error(fmt::format("--mesh-tool {}: the id starts with no known typology; use one of: {}.", id, ttool::mesh::typology_list()));
+        run_or_throw(fmt::format("'{}' library add-mesh '{}' --id {} --units m --typology {} --canonical-frame {} --library '{}'",
+                                 ttool_exe, m->second.file, id, typology->name, m->second.tip, lib.string()),
                      work / "logs" / ("add_" + id + ".log"));
         continue;
       }
