@@ -42,6 +42,7 @@ struct Options {
   int width = 16;  // small_resnet's first-stage channels
   int threads = 2;
   int refine_frames = 0;  // 0: every multi-size evaluation image
+  int size_count = 200;   // full-frame renders of the multi-size tools (size_set.yaml)
   std::string real_data;
   std::string ttool = TTOOL_EXE;
 };
@@ -88,7 +89,8 @@ std::vector<Sample> eval_samples(const fs::path& set) {
   return out;
 }
 
-// The TTool camera as the classifier recipes render through it: the centre 720x720, resized.
+// The TTool camera as the classifier recipes render through it: the centre 720x720, resized
+// (side 0: the full 1280x720 frame).
 Camera classifier_camera(const fs::path& real, int side) {
   const fs::path file = real / "ttool/calibration_orange_A_1280_720_r.yml";
   const Camera full = fs::exists(file) ? read_opencv_camera_yaml(file)
@@ -96,7 +98,7 @@ Camera classifier_camera(const fs::path& real, int side) {
                                                                    344.30617832682464,
                                                                    {-0.24776321654659408, 0.074589742789025762, 0.00020010415733276928,
                                                                     0.00023476155179987635, -0.010510058960990047});
-  return full.cropped(280, 0, 720, 720).resized(side, side);
+  return side > 0 ? full.cropped(280, 0, 720, 720).resized(side, side) : full;
 }
 
 // The recipes' nominal mount (classifier.mount): the bit's chuck end at (0, 75, 25) mm in the
@@ -124,6 +126,49 @@ void print_confusion(const std::vector<std::string>& labels, const std::map<std:
     }
     std::printf("\n");
   }
+}
+
+struct SizeTally {
+  int considered = 0;      // images of a multi-size tool
+  int typology_right = 0;  // ... whose top entry has the right typology: the size is decided among these
+  int alone_right = 0;
+  int fit_right = 0;
+  int refined = 0;
+  double fit_ms = 0.0;
+};
+
+// Settles the size of every image of a multi-size tool whose top entry has the right typology.
+// `side` > 0: the image is resized to side x side for the fit (and `camera` must match it).
+SizeTally tally_sizes(const std::vector<Sample>& samples, const std::vector<std::vector<track::RankedTool>>& rankings,
+                      const ToolLibrary& library, const std::set<std::string>& multi, const Camera& camera, int side,
+                      int limit) {
+  SizeTally t;
+  const Pose initial = nominal_mount_pose();
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (!multi.count(samples[i].truth)) continue;
+    if (limit > 0 && t.considered >= limit) break;
+    ++t.considered;
+    if (library.get(rankings[i][0].tool_id).typology != library.get(samples[i].truth).typology) continue;
+    ++t.typology_right;
+    t.alone_right += rankings[i][0].tool_id == samples[i].truth;
+    cv::Mat image = cv::imread(samples[i].image.string(), cv::IMREAD_COLOR);
+    if (side > 0) cv::resize(image, image, cv::Size(side, side), 0, 0, cv::INTER_LINEAR);
+    const auto t0 = std::chrono::steady_clock::now();
+    const track::SettledRanking s = track::settle_size(rankings[i], library, camera, initial, image);
+    t.fit_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    t.refined += !s.candidates.empty();
+    t.fit_right += s.with_fit.front().tool_id == samples[i].truth;
+  }
+  return t;
+}
+
+void print_size_tally(const std::string& set, const SizeTally& t) {
+  std::printf("size inside the typology, %s: %d images of multi-size tools, %d with the right typology first, %d refined\n",
+              set.c_str(), t.considered, t.typology_right, t.refined);
+  if (t.typology_right > 0)
+    std::printf("  classifier alone %.2f%% (%d), classifier plus fit %.2f%% (%d); fit %.0f ms per refined image\n",
+                100.0 * t.alone_right / t.typology_right, t.alone_right, 100.0 * t.fit_right / t.typology_right, t.fit_right,
+                t.refined ? t.fit_ms / t.refined : 0.0);
 }
 
 int run_benchmark(const Options& o) {
@@ -182,9 +227,7 @@ int run_benchmark(const Options& o) {
               samples.size(), 100.0 * top1 / n, 100.0 * top3 / n, ms / n, classifier.input_size(), classifier.input_size());
   print_confusion(classifier.labels(), confusion);
 
-  // 4. Size inside the typologies with two or more sizes: classifier alone vs plus the fit. The
-  // tracker runs on the image upscaled to 384x384 (the paper's classifier input) through the
-  // matching camera: its segment lengths are in pixels and were tuned for frames of that scale.
+  // 4. Size inside the typologies with two or more sizes: classifier alone vs plus the fit.
   std::map<std::string, int> typology_sizes;
   for (const auto& e : library.list()) ++typology_sizes[e.typology];
   std::set<std::string> multi;
@@ -193,31 +236,22 @@ int run_benchmark(const Options& o) {
   for (const std::string& id : multi)
     if (!fs::exists(library.tool_dir(id) / "tracker_model.bin"))
       run(exe + " library prepare-tracker " + id + " --library " + o.library);
-  const Camera camera = classifier_camera(real, 384);
-  const Pose initial = nominal_mount_pose();
-  int considered = 0, alone_right = 0, fit_right = 0, typology_right = 0, refined = 0;
-  double fit_ms = 0.0;
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (!multi.count(samples[i].truth)) continue;
-    if (o.refine_frames > 0 && considered >= o.refine_frames) break;
-    ++considered;
-    const std::string truth_typology = library.get(samples[i].truth).typology;
-    if (library.get(rankings[i][0].tool_id).typology != truth_typology) continue;
-    ++typology_right;
-    alone_right += rankings[i][0].tool_id == samples[i].truth;
-    cv::Mat bgr = cv::imread(samples[i].image.string(), cv::IMREAD_COLOR), big;
-    cv::resize(bgr, big, cv::Size(384, 384), 0, 0, cv::INTER_LINEAR);
-    const auto t0 = std::chrono::steady_clock::now();
-    const track::SettledRanking s = track::settle_size(rankings[i], library, camera, initial, big);
-    fit_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    refined += !s.candidates.empty();
-    fit_right += s.with_fit.front().tool_id == samples[i].truth;
+  // (a) The 96x96 evaluation images. The tracker runs on the image upscaled to 384x384 (the
+  // paper's classifier input) through the matching camera: its segment lengths are in pixels and
+  // were tuned for frames of that scale.
+  print_size_tally("the 96x96 evaluation set, upscaled to 384x384 for the fit",
+                   tally_sizes(samples, rankings, library, multi, classifier_camera(real, 384), 384, o.refine_frames));
+  // (b) Full 1280x720 frames of the multi-size tools, as `ttool track --classifier` sees them:
+  // the classifier crops the centre square itself, the fit runs on the whole frame.
+  if (o.size_count > 0) {
+    run(exe + " render --recipe " + bench_dir + "size_set.yaml --library " + o.library + " --out " + (cache / "size").string() +
+        " --count " + std::to_string(o.size_count) + " --threads " + std::to_string(o.threads) + " --resume");
+    const std::vector<Sample> full = eval_samples(cache / "size");
+    std::vector<std::vector<track::RankedTool>> full_rankings;
+    for (const Sample& s : full) full_rankings.push_back(classifier.rank(cv::imread(s.image.string(), cv::IMREAD_COLOR)));
+    print_size_tally("full 1280x720 frames (size_set.yaml)",
+                     tally_sizes(full, full_rankings, library, multi, classifier_camera(real, 0), 0, o.refine_frames));
   }
-  std::printf("size inside the typology (%zu tools in multi-size typologies; %d images, %d with the right typology first, %d refined):\n",
-              multi.size(), considered, typology_right, refined);
-  if (typology_right > 0)
-    std::printf("  classifier alone %.2f%%, classifier plus fit %.2f%%; fit %.0f ms per refined image\n",
-                100.0 * alone_right / typology_right, 100.0 * fit_right / typology_right, refined ? fit_ms / refined : 0.0);
 
   // 5. The real onboard frame.
   const fs::path onboard = real / "ttool/onboard_frame_1280x720.png";
@@ -242,6 +276,7 @@ int main(int argc, char** argv) {
   app.add_option("--size", o.size, "Network input side, px")->capture_default_str();
   app.add_option("--width", o.width, "small_resnet's first-stage channels (16: 0.31 M parameters, 32: 1.2 M)")->capture_default_str();
   app.add_option("--threads", o.threads, "Render and training threads")->capture_default_str();
+  app.add_option("--size-count", o.size_count, "Full 1280x720 renders of the multi-size tools for the size fit (0: none)")->capture_default_str();
   app.add_option("--refine-frames", o.refine_frames, "Refine at most this many evaluation images (0: all)")->capture_default_str();
   app.add_option("--ttool", o.ttool, "The ttool executable (default: this build's)")->capture_default_str();
   app.add_option("--real-data", o.real_data, "The shared real data (default: ../shared/data beside the repository)");
