@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "bench_machine.hpp"
+#include "tracker_setting.hpp"
 #include "ttool/core/atomic_file.hpp"
 #include "ttool/core/camera.hpp"
 #include "ttool/core/camera_io.hpp"
@@ -43,6 +44,8 @@ struct Options {
   int threads = 2;
   int refine_frames = 0;  // 0: every multi-size evaluation image
   int size_count = 200;   // full-frame renders of the multi-size tools (size_set.yaml)
+  std::string fit_sets = "both";  // which sets the size fit runs on: eval, full or both
+  track::SizeSettlingOptions fit;
   std::string real_data;
   std::string ttool = TTOOL_EXE;
 };
@@ -141,7 +144,7 @@ struct SizeTally {
 // `side` > 0: the image is resized to side x side for the fit (and `camera` must match it).
 SizeTally tally_sizes(const std::vector<Sample>& samples, const std::vector<std::vector<track::RankedTool>>& rankings,
                       const ToolLibrary& library, const std::set<std::string>& multi, const Camera& camera, int side,
-                      int limit) {
+                      int limit, const track::SizeSettlingOptions& fit) {
   SizeTally t;
   const Pose initial = nominal_mount_pose();
   for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -154,7 +157,7 @@ SizeTally tally_sizes(const std::vector<Sample>& samples, const std::vector<std:
     cv::Mat image = cv::imread(samples[i].image.string(), cv::IMREAD_COLOR);
     if (side > 0) cv::resize(image, image, cv::Size(side, side), 0, 0, cv::INTER_LINEAR);
     const auto t0 = std::chrono::steady_clock::now();
-    const track::SettledRanking s = track::settle_size(rankings[i], library, camera, initial, image);
+    const track::SettledRanking s = track::settle_size(rankings[i], library, camera, initial, image, fit);
     t.fit_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     t.refined += !s.candidates.empty();
     t.fit_right += s.with_fit.front().tool_id == samples[i].truth;
@@ -239,18 +242,19 @@ int run_benchmark(const Options& o) {
   // (a) The 96x96 evaluation images. The tracker runs on the image upscaled to 384x384 (the
   // paper's classifier input) through the matching camera: its segment lengths are in pixels and
   // were tuned for frames of that scale.
-  print_size_tally("the 96x96 evaluation set, upscaled to 384x384 for the fit",
-                   tally_sizes(samples, rankings, library, multi, classifier_camera(real, 384), 384, o.refine_frames));
+  if (o.fit_sets != "full")
+    print_size_tally("the 96x96 evaluation set, upscaled to 384x384 for the fit",
+                     tally_sizes(samples, rankings, library, multi, classifier_camera(real, 384), 384, o.refine_frames, o.fit));
   // (b) Full 1280x720 frames of the multi-size tools, as `ttool track --classifier` sees them:
   // the classifier crops the centre square itself, the fit runs on the whole frame.
-  if (o.size_count > 0) {
+  if (o.size_count > 0 && o.fit_sets != "eval") {
     run(exe + " render --recipe " + bench_dir + "size_set.yaml --library " + o.library + " --out " + (cache / "size").string() +
         " --count " + std::to_string(o.size_count) + " --threads " + std::to_string(o.threads) + " --resume");
     const std::vector<Sample> full = eval_samples(cache / "size");
     std::vector<std::vector<track::RankedTool>> full_rankings;
     for (const Sample& s : full) full_rankings.push_back(classifier.rank(cv::imread(s.image.string(), cv::IMREAD_COLOR)));
     print_size_tally("full 1280x720 frames (size_set.yaml)",
-                     tally_sizes(full, full_rankings, library, multi, classifier_camera(real, 0), 0, o.refine_frames));
+                     tally_sizes(full, full_rankings, library, multi, classifier_camera(real, 0), 0, o.refine_frames, o.fit));
   }
 
   // 5. The real onboard frame.
@@ -280,8 +284,17 @@ int main(int argc, char** argv) {
   app.add_option("--refine-frames", o.refine_frames, "Refine at most this many evaluation images (0: all)")->capture_default_str();
   app.add_option("--ttool", o.ttool, "The ttool executable (default: this build's)")->capture_default_str();
   app.add_option("--real-data", o.real_data, "The shared real data (default: ../shared/data beside the repository)");
+  app.add_option("--fit-sets", o.fit_sets, "Sets the size fit runs on: eval, full or both")->capture_default_str()->check(CLI::IsMember({"eval", "full", "both"}));
+  app.add_option("--fit-min-probability", o.fit.min_probability, "Refine only same-typology candidates the classifier gives at least this")->capture_default_str();
+  std::vector<std::string> fit_settings;
+  app.add_option("--fit-set", fit_settings, "Change a TrackerConfig field of the size fit, NAME=VALUE (repeatable)");
   CLI11_PARSE(app, argc, argv);
   try {
+    for (const auto& setting : fit_settings) {
+      bench::apply_tracker_setting(o.fit.tracker, setting, "--fit-set");
+      std::printf("size fit: %s\n", setting.c_str());
+    }
+    std::printf("size fit: candidates with probability >= %.3f\n", o.fit.min_probability);
     return run_benchmark(o);
   } catch (const ttool::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -2,7 +2,8 @@
 # executable into a cache, tracks them on one thread and compares with TTool's published figures
 # (docs/benchmarks.md, "Tracker").
 file(GLOB track_bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(ttool_track_bench ${track_bench_sources})
+add_executable(ttool_track_bench ${track_bench_sources} ${CMAKE_SOURCE_DIR}/tests/bench/common/tracker_setting.cpp)
+target_include_directories(ttool_track_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/bench/common)
 target_link_libraries(ttool_track_bench PRIVATE ttool::track ttool::core CLI11::CLI11 nlohmann_json::nlohmann_json
   opencv_imgcodecs TBB::tbb)
 target_compile_definitions(ttool_track_bench PRIVATE

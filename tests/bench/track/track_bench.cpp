@@ -23,6 +23,7 @@
 #include "bench_metrics.hpp"
 #include "bench_sequence.hpp"
 #include "bench_sets.hpp"
+#include "tracker_setting.hpp"
 #include "ttool/core/atomic_file.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/core/library.hpp"
@@ -70,45 +71,6 @@ track::ViewpointModel tracker_model(const ToolLibrary& library, const std::strin
     return model;
   }
   return track::load_tracker_model(library, id);
-}
-
-// `--set NAME=VALUE`: one TrackerConfig field changed from its default, to measure a variant.
-void apply_setting(track::TrackerConfig& config, const std::string& setting) {
-  const auto eq = setting.find('=');
-  const std::string name = setting.substr(0, eq);
-  const std::map<std::string, double*> reals = {
-      {"reset_below", &config.reset_below}, {"freeze_below", &config.freeze_below},
-      {"contour_prior", &config.contour_prior}, {"function_amplitude", &config.function_amplitude},
-      {"function_slope", &config.function_slope}, {"min_variance_segments2", &config.min_variance_segments2},
-      {"tikhonov_rotation", &config.tikhonov_rotation}, {"tikhonov_translation", &config.tikhonov_translation},
-      {"line_probability_min", &config.line_probability_min}, {"tukey_cutoff_sigmas", &config.tukey_cutoff_sigmas},
-      {"partly_hidden_below", &config.partly_hidden_below}, {"axial_hold_weight", &config.axial_hold_weight},
-      {"learning_rate_foreground", &config.learning_rate_foreground},
-      {"learning_rate_background", &config.learning_rate_background},
-      {"histogram_line_length_px", &config.histogram_line_length_px},
-      {"mount_axial_weight", &config.mount_axial_weight}, {"mount_learning_rate", &config.mount_learning_rate}};
-  const std::map<std::string, int*> integers = {
-      {"newton_steps_per_pass", &config.newton_steps_per_pass}, {"acquisition_rounds", &config.acquisition_rounds},
-      {"function_length", &config.function_length}, {"distribution_length", &config.distribution_length},
-      {"histogram_bins", &config.histogram_bins}, {"mount_warmup_frames", &config.mount_warmup_frames}};
-  if (eq == std::string::npos) throw Error(fmt::format("--set {} has no `=`; write e.g. --set axial_hold_weight=500.", setting));
-  const std::string value = setting.substr(eq + 1);
-  try {
-    if (auto r = reals.find(name); r != reals.end()) {
-      *r->second = std::stod(value);
-    } else if (auto i = integers.find(name); i != integers.end()) {
-      *i->second = std::stoi(value);
-    } else if (name == "segment_scales") {
-      config.segment_scales.clear();
-      std::stringstream list(value);
-      for (std::string item; std::getline(list, item, ',');) config.segment_scales.push_back(std::stoi(item));
-    } else {
-      throw Error(fmt::format("--set {}: {} is not a TrackerConfig field the bench can set; see track/include/ttool/track/tracker_config.hpp.",
-                              setting, name));
-    }
-  } catch (const std::logic_error&) {
-    throw Error(fmt::format("--set {}: `{}` is not a number; write e.g. --set {}=0.5.", setting, value, name));
-  }
 }
 
 SequenceResult track_sequence(const bench::Sequence& sequence, const ToolLibrary& library, const Camera& camera,
@@ -256,7 +218,7 @@ int run(int argc, char** argv) {
   for (const auto& sequence : sequences_read) tracker_model(library, sequence.tool_id);
 
   track::TrackerConfig config;
-  for (const auto& setting : settings) apply_setting(config, setting);
+  for (const auto& setting : settings) bench::apply_tracker_setting(config, setting, "--set");
 
   const std::string machine_before = bench::machine_description();
   std::vector<SequenceResult> results;
