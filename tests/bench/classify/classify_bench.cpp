@@ -45,6 +45,7 @@ struct Options {
   int refine_frames = 0;  // 0: every multi-size evaluation image
   int size_count = 200;   // full-frame renders of the multi-size tools (size_set.yaml)
   std::string fit_sets = "both";  // which sets the size fit runs on: eval, full or both
+  std::string fit_log;            // CSV of every refined candidate on the full frames
   track::SizeSettlingOptions fit;
   std::string real_data;
   std::string ttool = TTOOL_EXE;
@@ -144,7 +145,7 @@ struct SizeTally {
 // `side` > 0: the image is resized to side x side for the fit (and `camera` must match it).
 SizeTally tally_sizes(const std::vector<Sample>& samples, const std::vector<std::vector<track::RankedTool>>& rankings,
                       const ToolLibrary& library, const std::set<std::string>& multi, const Camera& camera, int side,
-                      int limit, const track::SizeSettlingOptions& fit) {
+                      int limit, const track::SizeSettlingOptions& fit, std::FILE* log) {
   SizeTally t;
   const Pose initial = nominal_mount_pose();
   for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -160,6 +161,13 @@ SizeTally tally_sizes(const std::vector<Sample>& samples, const std::vector<std:
     const track::SettledRanking s = track::settle_size(rankings[i], library, camera, initial, image, fit);
     t.fit_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     t.refined += !s.candidates.empty();
+    for (const auto& c : s.candidates) {
+      if (log == nullptr) break;
+      const Eigen::Vector3d moved = c.pose.translation() - initial.translation();
+      const double turned = Eigen::AngleAxisd(c.pose.linear() * initial.linear().transpose()).angle() * 180.0 / M_PI;
+      std::fprintf(log, "%s,%s,%s,%.5f,%.5f,%.3f,%.3f,%.3f,%.3f\n", samples[i].image.filename().c_str(), samples[i].truth.c_str(),
+                   c.tool_id.c_str(), c.probability, c.fit_score, moved.x(), moved.y(), moved.z(), turned);
+    }
     t.fit_right += s.with_fit.front().tool_id == samples[i].truth;
   }
   return t;
@@ -244,17 +252,20 @@ int run_benchmark(const Options& o) {
   // were tuned for frames of that scale.
   if (o.fit_sets != "full")
     print_size_tally("the 96x96 evaluation set, upscaled to 384x384 for the fit",
-                     tally_sizes(samples, rankings, library, multi, classifier_camera(real, 384), 384, o.refine_frames, o.fit));
+                     tally_sizes(samples, rankings, library, multi, classifier_camera(real, 384), 384, o.refine_frames, o.fit, nullptr));
   // (b) Full 1280x720 frames of the multi-size tools, as `ttool track --classifier` sees them:
   // the classifier crops the centre square itself, the fit runs on the whole frame.
   if (o.size_count > 0 && o.fit_sets != "eval") {
+    std::FILE* fit_log = o.fit_log.empty() ? nullptr : std::fopen(o.fit_log.c_str(), "w");
+    if (fit_log) std::fprintf(fit_log, "image,truth,candidate,probability,fit_score,moved_x_mm,moved_y_mm,moved_z_mm,turned_deg\n");
     run(exe + " render --recipe " + bench_dir + "size_set.yaml --library " + o.library + " --out " + (cache / "size").string() +
         " --count " + std::to_string(o.size_count) + " --threads " + std::to_string(o.threads) + " --resume");
     const std::vector<Sample> full = eval_samples(cache / "size");
     std::vector<std::vector<track::RankedTool>> full_rankings;
     for (const Sample& s : full) full_rankings.push_back(classifier.rank(cv::imread(s.image.string(), cv::IMREAD_COLOR)));
     print_size_tally("full 1280x720 frames (size_set.yaml)",
-                     tally_sizes(full, full_rankings, library, multi, classifier_camera(real, 0), 0, o.refine_frames, o.fit));
+                     tally_sizes(full, full_rankings, library, multi, classifier_camera(real, 0), 0, o.refine_frames, o.fit, fit_log));
+    if (fit_log) std::fclose(fit_log);
   }
 
   // 5. The real onboard frame.
@@ -285,7 +296,9 @@ int main(int argc, char** argv) {
   app.add_option("--ttool", o.ttool, "The ttool executable (default: this build's)")->capture_default_str();
   app.add_option("--real-data", o.real_data, "The shared real data (default: ../shared/data beside the repository)");
   app.add_option("--fit-sets", o.fit_sets, "Sets the size fit runs on: eval, full or both")->capture_default_str()->check(CLI::IsMember({"eval", "full", "both"}));
+  app.add_option("--fit-passes", o.fit.refine_passes, "Refinement frames per candidate on the same image")->capture_default_str();
   app.add_option("--fit-min-probability", o.fit.min_probability, "Refine only same-typology candidates the classifier gives at least this")->capture_default_str();
+  app.add_option("--fit-log", o.fit_log, "CSV of every refined candidate of the full frames (probability, fit, how far it moved)");
   std::vector<std::string> fit_settings;
   app.add_option("--fit-set", fit_settings, "Change a TrackerConfig field of the size fit, NAME=VALUE (repeatable)");
   CLI11_PARSE(app, argc, argv);
@@ -294,7 +307,7 @@ int main(int argc, char** argv) {
       bench::apply_tracker_setting(o.fit.tracker, setting, "--fit-set");
       std::printf("size fit: %s\n", setting.c_str());
     }
-    std::printf("size fit: candidates with probability >= %.3f\n", o.fit.min_probability);
+    std::printf("size fit: candidates with probability >= %.3f, %d refinement passes\n", o.fit.min_probability, o.fit.refine_passes);
     return run_benchmark(o);
   } catch (const ttool::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -28,7 +28,9 @@ struct SfmOptions {
   std::optional<std::filesystem::path> masks;  // COLMAP mask folder: DIR/NAME.png per photo, 0 = ignore
   Matcher matcher = Matcher::Automatic;
   int exhaustive_max_images = 60;   // Automatic: exhaustive up to this many photos, sequential above
-  int max_features = 8192;          // SIFT features per photo
+  // SIFT features per photo. Half COLMAP's 8192: exhaustive matching of 40 photos of a tool on a
+  // board then takes 220 s instead of about 400 s on 2 cores, for the same model (docs/benchmarks.md).
+  int max_features = 4096;
   int max_image_size = 3200;        // photos are downscaled inside COLMAP to this long side
   int threads = -1;                 // -1: all cores
   int random_seed = 0;              // COLMAP's RANSAC seed, fixed so reruns agree

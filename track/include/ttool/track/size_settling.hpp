@@ -20,9 +20,12 @@ namespace ttool::track {
 
 struct SizeSettlingOptions {
   // Candidates: the top tool and, among the classifier's `max_candidates` best, those of the same
-  // typology with at least `min_probability`.
+  // typology with at least `min_probability`. A one-frame fit from the mount pose is a weak
+  // judge on noisy, half-occluded frames, so it only decides where the classifier is unsure: on
+  // the benchmark's full frames refining every same-typology candidate lost 4.5 points against the
+  // classifier alone (94.5 %), and candidates of at least 0.1 gained 1.5 (docs/benchmarks.md).
   int max_candidates = 3;
-  double min_probability = 0.0;
+  double min_probability = 0.1;
   // Frames of refinement on the same image, each up to TrackerConfig::acquisition_rounds rounds.
   int refine_passes = 2;
   TrackerConfig tracker;
