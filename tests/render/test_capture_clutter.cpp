@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../../render/src/recipe/recipe_internal.hpp"
+#include "board_texture_fixture.hpp"
 #include "test_data.hpp"
 #include "ttool/render/image_output.hpp"
 #include "ttool/render/recipe.hpp"
@@ -33,17 +34,7 @@ tr::RecipeInputs rod_on_a_board(const std::filesystem::path& dir) {
   for (const auto& v : mesh.vertices) rod.bounds.extend(v);
   rod.mesh = std::make_shared<const ttool::TriangleMesh>(std::move(mesh));
   inputs.tools.push_back(rod);
-  tr::RenderOutput page;
-  page.width = 4;
-  page.height = 4;
-  page.rgb.assign(48, 0.8f);
-  tr::write_rgb_image(dir / "board.png", page, tr::ToneMapping{0.0f, tr::ToneCurve::clip});
-  tr::BoardTexture board;
-  board.image = dir / "board.png";
-  board.page_size_mm = Eigen::Vector2d(200.0, 275.0);
-  board.page_origin_mm = Eigen::Vector2d(-12.5, -12.5);
-  board.board_size_mm = Eigen::Vector2d(175.0, 250.0);
-  inputs.board = board;
+  inputs.board = ttool::test::plain_board_texture(dir, 4, 4);
   return inputs;
 }
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "board_texture_fixture.hpp"
 #include "test_data.hpp"
 #include "ttool/render/image_output.hpp"
 #include "ttool/render/recipe.hpp"
@@ -115,13 +116,7 @@ tr::BoardTexture test_board(const std::filesystem::path& dir) {
       for (int c = 0; c < 3; ++c) page.rgb[(static_cast<std::size_t>(y) * page.width + x) * 3 + c] = black ? 0.0f : 1.0f;
     }
   }
-  tr::write_rgb_image(dir / "board.png", page, tr::ToneMapping{0.0f, tr::ToneCurve::clip});
-  tr::BoardTexture board;
-  board.image = dir / "board.png";
-  board.page_size_mm = Eigen::Vector2d(200.0, 275.0);
-  board.page_origin_mm = Eigen::Vector2d(-12.5, -12.5);
-  board.board_size_mm = Eigen::Vector2d(175.0, 250.0);
-  return board;
+  return ttool::test::board_texture(page, dir);
 }
 
 }  // namespace

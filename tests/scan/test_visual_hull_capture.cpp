@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
+#include "board_texture_fixture.hpp"
 #include "test_data.hpp"
 #include "ttool/mesh/isolate.hpp"
 #include "ttool/mesh/visual_hull.hpp"
@@ -40,20 +41,6 @@ const char* kRecipe =
     "output: {crop: [443, 144, 400, 400], size: [800, 800]}\n"
     "capture:\n  board: board.yaml\n  aim_jitter_mm: 0\n  distance_mm: [400, 440]\n"
     "  rings: [{elevation_deg: 25, views: 8}, {elevation_deg: 45, views: 8}, {elevation_deg: 65, views: 8}]\n";
-
-tr::BoardTexture plain_board(const std::filesystem::path& dir) {
-  tr::RenderOutput page;
-  page.width = 8;
-  page.height = 11;
-  page.rgb.assign(static_cast<std::size_t>(page.width) * page.height * 3, 0.8f);
-  tr::write_rgb_image(dir / "board.png", page, tr::ToneMapping{0.0f, tr::ToneCurve::clip});
-  tr::BoardTexture board;
-  board.image = dir / "board.png";
-  board.page_size_mm = Eigen::Vector2d(200.0, 275.0);
-  board.page_origin_mm = Eigen::Vector2d(-12.5, -12.5);
-  board.board_size_mm = Eigen::Vector2d(175.0, 250.0);
-  return board;
-}
 
 struct Capture {
   Eigen::Vector2d centre{87.5, 125.0};  // the board's centre, where the recipe stands the tool
@@ -98,7 +85,7 @@ const Capture& capture() {
     for (const auto& v : mesh.vertices) rod.bounds.extend(v);
     rod.mesh = std::make_shared<const ttool::TriangleMesh>(std::move(mesh));
     inputs.tools.push_back(rod);
-    inputs.board = plain_board(dir);
+    inputs.board = ttool::test::plain_board_texture(dir);
     const auto start = std::chrono::steady_clock::now();
     for (int index = 0; index < 24; ++index) {
       const tr::DatasetFrame frame = tr::render_recipe_frame(recipe, inputs, index);
