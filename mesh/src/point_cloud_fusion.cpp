@@ -10,6 +10,7 @@
 #include <string>
 #include <unordered_map>
 
+#include "point_grid.hpp"
 #include "ttool/core/error.hpp"
 
 namespace ttool::mesh {
@@ -62,40 +63,6 @@ int property_index(const Element& e, const std::string& name) {
   }
   return -1;
 }
-
-// A hash grid of point indices in cubic cells.
-class PointGrid {
- public:
-  PointGrid(const std::vector<Eigen::Vector3d>& points, double cell) : points_(points), cell_(cell) {
-    for (std::size_t i = 0; i < points.size(); ++i) cells_[key(cell_of(points[i]))].push_back(i);
-  }
-  template <typename F>
-  void for_each_near(const Eigen::Vector3d& q, double radius, F&& f) const {
-    const int reach = static_cast<int>(std::ceil(radius / cell_));
-    const Eigen::Vector3i c = cell_of(q);
-    for (int dz = -reach; dz <= reach; ++dz)
-      for (int dy = -reach; dy <= reach; ++dy)
-        for (int dx = -reach; dx <= reach; ++dx) {
-          const auto it = cells_.find(key(c + Eigen::Vector3i(dx, dy, dz)));
-          if (it == cells_.end()) continue;
-          for (const std::size_t i : it->second) {
-            if ((points_[i] - q).squaredNorm() <= radius * radius) f(i);
-          }
-        }
-  }
-
- private:
-  Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const {
-    return (p / cell_).array().floor().cast<int>();
-  }
-  static std::int64_t key(const Eigen::Vector3i& c) {
-    return ((static_cast<std::int64_t>(c.x()) + (1 << 20)) << 42) ^ ((static_cast<std::int64_t>(c.y()) + (1 << 20)) << 21) ^
-           (static_cast<std::int64_t>(c.z()) + (1 << 20));
-  }
-  const std::vector<Eigen::Vector3d>& points_;
-  double cell_;
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> cells_;
-};
 
 bool in_region(const OccupancyGrid& region, const Eigen::Vector3d& p, int reach) {
   const Eigen::Vector3i c = region.cell_of(p);
