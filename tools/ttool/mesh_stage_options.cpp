@@ -31,7 +31,7 @@ void add_mesh_stage_options(CLI::App* command, MeshStageCliOptions& o, bool requ
       ->capture_default_str()
       ->check(CLI::Range(0.0, 500.0));
   command->add_option("--voxel", o.voxel_mm, "Finest carving cell, mm")->capture_default_str()->check(CLI::Range(0.05, 5.0));
-  command->add_option("--alpha", o.alpha_mm, "Alpha of the CGAL wrap, mm (0: 2.5 x the point spacing, docs/wrap.md)")
+  command->add_option("--alpha", o.alpha_mm, "Alpha of the CGAL wrap, mm (0: 6 x the finest carving cell, docs/scan.md)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 20.0));
   command->add_option("--disagreeing-views", o.disagreeing_views,

@@ -50,10 +50,16 @@ Eigen::Vector3d tool_centre(const Eigen::Isometry3d& board_from_model, const Rec
   return board_from_model * tool.bounds.center();
 }
 
+// The stand: a square block round a shank; a slotted bar along the blade for discs (blade plane y–z).
+Eigen::Vector3d stand_size_mm(const CaptureSettings& s, const RecipeTool& tool) {
+  if (tool.is_disc()) return Eigen::Vector3d(40.0, 120.0, s.stand_height_mm);
+  const double side = std::max(30.0, std::max(tool.bounds.max().x(), tool.bounds.max().y()) + 16.0);
+  return Eigen::Vector3d(side, side, s.stand_height_mm);
+}
+
 // Clear of the stand and the tool, so that clutter never touches what is scanned.
-double clutter_keep_out_mm(const RecipeTool& tool) {
-  const double stand_half_diagonal = tool.is_disc() ? std::hypot(20.0, 60.0)
-                                                    : std::max(30.0, std::max(tool.bounds.max().x(), tool.bounds.max().y()) + 16.0) * M_SQRT1_2;
+double clutter_keep_out_mm(const Eigen::Vector3d& stand_size, const RecipeTool& tool) {
+  const double stand_half_diagonal = 0.5 * stand_size.head<2>().norm();
   const double tool_radius = std::max({tool.bounds.max().x(), tool.bounds.max().y(), -tool.bounds.min().x(), -tool.bounds.min().y()});
   return std::max(stand_half_diagonal, tool_radius) + 25.0;
 }
@@ -147,10 +153,7 @@ SampledFrame sample_capture_frame(const Recipe& recipe, const RecipeInputs& inpu
 
   // The stand: a dark block the tool sits in.
   SceneObject stand;
-  // A square block round a shank; a slotted bar along the blade for discs (blade plane y–z).
-  const double side = std::max(30.0, std::max(tool.bounds.max().x(), tool.bounds.max().y()) + 16.0);
-  const Eigen::Vector3d stand_size = tool.is_disc() ? Eigen::Vector3d(40.0, 120.0, s.stand_height_mm)
-                                                    : Eigen::Vector3d(side, side, s.stand_height_mm);
+  const Eigen::Vector3d stand_size = stand_size_mm(s, tool);
   stand.mesh = std::make_shared<const TriangleMesh>(make_box(stand_size));
   stand.world_from_model = Eigen::Translation3d(centre.x(), centre.y(), -0.5 * s.stand_height_mm) * Eigen::Isometry3d::Identity();
   Diffuse black;
@@ -162,7 +165,8 @@ SampledFrame sample_capture_frame(const Recipe& recipe, const RecipeInputs& inpu
   // What a user leaves on the table, the same in every photo of the scene.
   RecipeRandom clutter_rng(scene_seed, "table-clutter");
   const Eigen::AlignedBox2d page_box(board.page_origin_mm, board.page_origin_mm + board.page_size_mm);
-  add_table_clutter(frame.scene, s.clutter_objects, page_box, 80.0, centre.head<2>(), clutter_keep_out_mm(tool), clutter_rng);
+  add_table_clutter(frame.scene, s.clutter_objects, page_box, 80.0, centre.head<2>(), clutter_keep_out_mm(stand_size, tool),
+                    clutter_rng);
 
   RecipeRandom light_rng(scene_seed, "lighting");
   frame.scene.environment = sample_environment(recipe.lighting, light_rng, kUp, Eigen::Vector3d::UnitX());
