@@ -40,11 +40,11 @@ std::optional<LogProgress> parse_colmap_progress(ColmapStage stage, std::string_
       return fraction_after(line, "Processed file [");
     case ColmapStage::Matching: {
       if (auto image = fraction_after(line, "Matching image [")) return image;
-      // "Matching block [i/B, j/B]": blocks run row by row.
+      // "Matching block [i/B, j/B]": blocks run row by row. A pair list is "Matching block [i/B]".
       auto row = fraction_after(line, "Matching block [");
       if (!row) return std::nullopt;
       const std::size_t comma = line.find(", ");
-      if (comma == std::string_view::npos) return std::nullopt;
+      if (comma == std::string_view::npos) return row;
       auto col = fraction_after(line.substr(comma), ", ");
       if (!col) return std::nullopt;
       return LogProgress{(row->done - 1) * col->total + col->done, row->total * col->total};

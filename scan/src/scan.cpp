@@ -60,6 +60,32 @@ std::string models_text(const std::vector<std::vector<std::string>>& models) {
   return s;
 }
 
+// The board's pairs when they can be used, else empty with the reason in `why_not`.
+std::optional<PairPlan> plan_board_pairs(const std::vector<std::string>& names, const BoardCheck& check,
+                                         const scale::Board& board, const std::optional<Camera>& calibration,
+                                         const PairPlanOptions& options, std::string& why_not) {
+  if (!calibration) {
+    why_not = "the board places the cameras only with a calibration (--camera)";
+    return std::nullopt;
+  }
+  for (const auto& n : names)
+    if (n.find(' ') != std::string::npos) {
+      why_not = fmt::format("the photo name '{}' holds a space, which COLMAP's pair list cannot", n);
+      return std::nullopt;
+    }
+  std::map<std::string, std::string> not_placed;
+  PairPlan plan = plan_pairs(names, board_views(check.detections, board, *calibration, {}, &not_placed), options);
+  const int n = static_cast<int>(names.size());
+  if (plan.posed < 3 || 2 * plan.posed < n) {
+    why_not = fmt::format("the board placed only {} of the {} photos' cameras", plan.posed, n);
+    if (!not_placed.empty()) {
+      why_not += fmt::format(" ({}: {})", not_placed.begin()->first, not_placed.begin()->second);
+    }
+    return std::nullopt;
+  }
+  return plan;
+}
+
 }  // namespace
 
 void write_sparse_folder(const SparseModel& model, const fs::path& workdir) {
@@ -117,6 +143,23 @@ ScanResult run_scan(const ScanOptions& o) {
   if (!board) {
     warn("NO SCALE: no --board was given, so the model is in COLMAP's arbitrary units, not millimetres; print a board "
          "with `ttool board`, photograph the tool on it and scan again with --board board.yaml");
+  }
+
+  std::optional<PairPlan> pair_plan;
+  if (sfm.matcher == Matcher::Board || (sfm.matcher == Matcher::Automatic && board && !sfm.colmap_defaults)) {
+    std::string why_not = "there is no --board to place the cameras";
+    if (board) pair_plan = plan_board_pairs(names, *board_check, *board, sfm.camera.calibration, o.pair_plan, why_not);
+    if (pair_plan) {
+      sfm.matcher = Matcher::Board;
+      sfm.pairs = pair_plan->pairs;
+      spdlog::info("matching {} of the {} photo pairs: the board placed {} of {} cameras{}", pair_plan->pairs.size(),
+                   names.size() * (names.size() - 1) / 2, pair_plan->posed, names.size(),
+                   pair_plan->unposed ? "; the others are matched with every photo" : "");
+    } else if (sfm.matcher == Matcher::Board) {
+      throw Error(fmt::format("--matcher board cannot choose the pairs: {}; use --matcher auto.", why_not));
+    } else {
+      spdlog::info("matching every pair of photos: {}", why_not);
+    }
   }
 
   fs::create_directories(o.workdir);
@@ -217,6 +260,8 @@ ScanResult run_scan(const ScanOptions& o) {
       {"warnings", result.warnings},
       {"camera", {{"source", camera_source}, {"colmap_model", sfm_result.camera_model}, {"cameras_txt", cameras}}},
       {"colmap", {{"version", sfm_result.colmap_version}, {"matcher", sfm_result.matcher},
+                  {"pairs_matched", sfm_result.pairs_matched},
+                  {"photos_placed_by_board", pair_plan ? pair_plan->posed : 0},
                   {"max_features", o.sfm.max_features}, {"logs", "colmap/logs"}}},
       {"metric", board.has_value()},
       {"units", board ? "mm" : "arbitrary (no scale)"},

@@ -19,7 +19,8 @@ Matcher parse_matcher(const std::string& name, const std::string& source) {
   if (name == "auto") return Matcher::Automatic;
   if (name == "exhaustive") return Matcher::Exhaustive;
   if (name == "sequential") return Matcher::Sequential;
-  throw Error(fmt::format("{} '{}' is not a matcher; use auto, exhaustive or sequential.", source, name));
+  if (name == "board") return Matcher::Board;
+  throw Error(fmt::format("{} '{}' is not a matcher; use auto, exhaustive, sequential or board.", source, name));
 }
 
 namespace {
@@ -135,14 +136,27 @@ SfmResult run_sfm(const std::filesystem::path& images_dir, const std::vector<std
   }
   runner.run("feature_extractor", extract, ColmapStage::Features, "COLMAP features", names.size());
 
-  const bool exhaustive = options.colmap_defaults || options.matcher == Matcher::Exhaustive ||
-                          (options.matcher == Matcher::Automatic &&
-                           static_cast<int>(names.size()) <= options.exhaustive_max_images);
-  result.matcher = exhaustive ? "exhaustive" : "sequential";
   std::vector<std::string> match{"--database_path", database.string(), "--SiftMatching.use_gpu", "0",
                                  "--random_seed", seed};
   if (!options.colmap_defaults) match.insert(match.end(), {"--SiftMatching.num_threads", threads});
-  runner.run(result.matcher + "_matcher", match, ColmapStage::Matching, "COLMAP matching", names.size());
+  const std::size_t n = names.size();
+  if (!options.colmap_defaults && options.matcher == Matcher::Board) {
+    if (options.pairs.empty()) throw Error("the board matcher was given no photo pairs to match; use --matcher exhaustive.");
+    std::string text;
+    for (const auto& [a, b] : options.pairs) text += a + " " + b + "\n";
+    write_file_atomic(scratch / "match_pairs.txt", text);
+    result.matcher = "board";
+    result.pairs_matched = options.pairs.size();
+    match.insert(match.end(), {"--match_list_path", (scratch / "match_pairs.txt").string(), "--match_type", "pairs"});
+    runner.run("matches_importer", match, ColmapStage::Matching, "COLMAP matching", n);
+  } else {
+    const bool exhaustive = options.colmap_defaults || options.matcher == Matcher::Exhaustive ||
+                            options.matcher == Matcher::Board ||
+                            (options.matcher == Matcher::Automatic && static_cast<int>(n) <= options.exhaustive_max_images);
+    result.matcher = exhaustive ? "exhaustive" : "sequential";
+    result.pairs_matched = exhaustive ? n * (n - 1) / 2 : 0;
+    runner.run(result.matcher + "_matcher", match, ColmapStage::Matching, "COLMAP matching", n);
+  }
 
   std::vector<std::string> map{"--database_path", database.string(), "--image_path", images_dir.string(),
                                "--output_path", sparse.string(), "--random_seed", seed};

@@ -123,6 +123,19 @@ TEST(ScanCli, BoardYamlThatDoesNotMatchThePrintIsRefused) {
   EXPECT_NE(last_line(r.output).find("only 2 of the 2 images"), std::string::npos) << r.output;
 }
 
+TEST(ScanCli, BoardMatcherWithoutACalibrationIsRefusedBeforeAnyWork) {
+  const auto scratch = ttool::test::scratch_dir("scan_cli_board_matcher");
+  fs::create_directories(scratch / "photos");
+  const auto work = scratch / "work";
+  const auto r = run_command(ttool_cmd("scan " + (scratch / "photos").string() + " --board board.yaml --matcher board --out " +
+                                       work.string()));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(last_line(r.output), "error: --matcher board places the cameras from the board through the calibration, so "
+                                 "it needs --board and --camera; use --matcher auto or exhaustive.")
+      << r.output;
+  expect_nothing_written(work);
+}
+
 TEST(ScanCli, TwoPhotosAreTooFew) {
   TTOOL_REAL_DATA_OR_SKIP(data);
   const auto scratch = ttool::test::scratch_dir("scan_cli_two");

@@ -94,6 +94,12 @@ TEST(ScanClutterCli, KilledMeshStageLeavesTheLibraryAndTheRerunDropsTheClutter) 
   r = run_command(ttool_cmd(fmt::format("scan {} --board {} --camera {} --out {} --no-progress", quote(scene / "images"),
                                         quote(scene / "board.yaml"), quote(calib), quote(work))));
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  // With the board and the calibration, the board places the cameras and plans the pairs.
+  const auto scan_json = nlohmann::json::parse(ttool::read_file(work / "scan.json"));
+  EXPECT_EQ(scan_json["colmap"]["matcher"], "board");
+  EXPECT_EQ(scan_json["colmap"]["photos_placed_by_board"], 24);
+  EXPECT_LT(scan_json["colmap"]["pairs_matched"].get<int>(), 24 * 23 / 2) << "fewer pairs than an exhaustive match";
+  EXPECT_EQ(scan_json["images"]["registered"], 24);
 
   // A library that already holds a tool, as a user's would.
   const fs::path library = dir / "library";

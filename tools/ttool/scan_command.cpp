@@ -25,6 +25,7 @@ void register_scan(CLI::App& app) {
     std::string out;
     std::string matcher = "auto";
     int max_features = scan::SfmOptions{}.max_features;
+    double pair_angle = scan::PairPlanOptions{}.max_angle_deg;
     int max_image_size = scan::SfmOptions{}.max_image_size;
     int threads = -1;
     double tool_length = scan::ScanOptions{}.tool_length_mm;
@@ -41,7 +42,8 @@ void register_scan(CLI::App& app) {
   command->add_flag("--fisheye", o->fisheye, "Self-calibrate an OPENCV_FISHEYE lens instead of OPENCV");
   command->add_option("--masks", o->masks, "Folder of masks: NAME.png per photo (e.g. a.jpg.png), black = ignore");
   command->add_option("--out", o->out, "Work folder: sparse/, scan.json and COLMAP's scratch in colmap/")->required();
-  command->add_option("--matcher", o->matcher, "auto, exhaustive or sequential (auto: exhaustive up to 60 photos)")->capture_default_str();
+  command->add_option("--matcher", o->matcher, "auto, exhaustive, sequential or board (auto: with --board and --camera, board: only photos seen from within --pair-angle of each other; else exhaustive up to 60 photos)")->capture_default_str();
+  command->add_option("--pair-angle", o->pair_angle, "Board matcher: match photos whose views of the tool differ by at most this (degrees)")->capture_default_str();
   command->add_option("--max-features", o->max_features, "SIFT features per photo")->capture_default_str();
   command->add_option("--max-image-size", o->max_image_size, "COLMAP downscales photos to this long side")->capture_default_str();
   command->add_option("--threads", o->threads, "Threads for COLMAP (-1: all cores)")->capture_default_str();
@@ -78,6 +80,12 @@ void register_scan(CLI::App& app) {
     s.workdir = o->out;
     if (!o->masks.empty()) s.sfm.masks = o->masks;
     s.sfm.matcher = scan::parse_matcher(o->matcher);
+    if (s.sfm.matcher == scan::Matcher::Board && (o->board.empty() || o->camera.empty())) {
+      throw Error("--matcher board places the cameras from the board through the calibration, so it needs --board and "
+                  "--camera; use --matcher auto or exhaustive.");
+    }
+    if (!(o->pair_angle > 0.0 && o->pair_angle <= 180.0)) throw Error(fmt::format("--pair-angle {} is not an angle between 0 and 180 degrees; use e.g. 50.", o->pair_angle));
+    s.pair_plan.max_angle_deg = o->pair_angle;
     if (o->max_features < 100) throw Error(fmt::format("--max-features {} is too few for matching; use 1000 or more.", o->max_features));
     s.sfm.max_features = o->max_features;
     s.sfm.max_image_size = o->max_image_size;

@@ -12,6 +12,7 @@
 #include "ttool/scale/board_bundle.hpp"
 #include "ttool/scale/scale_estimate.hpp"
 #include "ttool/scan/board_check.hpp"
+#include "ttool/scan/board_pairs.hpp"
 #include "ttool/scan/image_set.hpp"
 #include "ttool/scan/sfm.hpp"
 
@@ -27,6 +28,9 @@ struct ScanOptions {
   SfmOptions sfm;                               // its camera setup is filled from the fields above
   ImageCheckOptions image_checks;
   BoardCheckOptions board_check;
+  // With a board and a calibration, the automatic matcher matches only photos taken from nearby
+  // directions (board_pairs.hpp); otherwise it matches exhaustively.
+  PairPlanOptions pair_plan;
   scale::ScaleOptions scale;
   // Refine the metric cameras against the board held at its printed geometry (board_bundle.hpp);
   // empty to keep SfM's cameras as the similarity moved them.

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ttool/core/camera.hpp"
@@ -11,8 +12,10 @@
 
 namespace ttool::scan {
 
-enum class Matcher { Automatic, Exhaustive, Sequential };
-// "auto", "exhaustive", "sequential"; throws ttool::Error naming `source` for other names.
+// Board: only the pairs in SfmOptions::pairs (COLMAP's matches_importer), which the scan plans
+// from where the board puts each camera (board_pairs.hpp).
+enum class Matcher { Automatic, Exhaustive, Sequential, Board };
+// "auto", "exhaustive", "sequential", "board"; throws ttool::Error naming `source` for other names.
 Matcher parse_matcher(const std::string& name, const std::string& source = "--matcher");
 
 struct CameraSetup {
@@ -27,7 +30,8 @@ struct SfmOptions {
   CameraSetup camera;
   std::optional<std::filesystem::path> masks;  // COLMAP mask folder: DIR/NAME.png per photo, 0 = ignore
   Matcher matcher = Matcher::Automatic;
-  int exhaustive_max_images = 60;   // Automatic: exhaustive up to this many photos, sequential above
+  int exhaustive_max_images = 60;
+  std::vector<std::pair<std::string, std::string>> pairs;  // Matcher::Board: the photo pairs to match   // Automatic: exhaustive up to this many photos, sequential above
   // SIFT features per photo. Half COLMAP's 8192: exhaustive matching of 40 photos of a tool on a
   // board then takes 220 s instead of about 400 s on 2 cores, for the same model (docs/benchmarks.md).
   int max_features = 4096;
@@ -47,7 +51,8 @@ struct SfmResult {
                                                   // only repeat photos of a larger one are left out
   std::vector<std::string> unregistered;          // photos in no model at all
   std::vector<std::string> outside_chosen_model;  // photos not in the chosen (largest) model
-  std::string matcher;                            // "exhaustive" or "sequential"
+  std::string matcher;                            // "exhaustive", "sequential" or "board"
+  std::size_t pairs_matched = 0;                  // image pairs handed to COLMAP's matcher
   std::string camera_model;                       // the COLMAP camera model used
   std::string colmap_version;                     // first line of `colmap -h`
 };
