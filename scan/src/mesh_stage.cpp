@@ -243,6 +243,11 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
                                   &fusion);
     spdlog::info("fused {} of {} points of {}", fusion.kept, fusion.cloud_points, o.point_cloud->string());
   }
+  if (o.plate_thickness_mm > 0.0) {
+    r.plate = mesh::press_into_plate(tool, o.plate_thickness_mm);
+    spdlog::info("pressed {} of {} points into a {:.2f} mm plate (the hull was {:.1f} mm thick)", r.plate->points_pressed,
+                 tool.points.size(), r.plate->thickness_mm, r.plate->hull_thickness_mm);
+  }
   const double carve_seconds = seconds_since(step);
 
   step = Clock::now();
@@ -307,6 +312,7 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
       {"stand_height_given", r.isolated.stand_height_given},
       {"gap_points_added", r.isolated.gap_points_added},
       {"hidden_length_mm", o.hidden_length_mm},
+      {"plate_thickness_mm", o.plate_thickness_mm},
       {"wrap", {{"alpha_mm", r.wrap.alpha_mm}, {"offset_mm", r.wrap.offset_mm},
                 {"offset_compensated", r.wrap.offset_compensated}, {"mean_offset_after_mm", r.wrap.mean_offset_after_mm},
                 {"triangles", r.wrap.triangles_final}}},
@@ -329,6 +335,11 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
                {"stand_cut_height_mm", r.isolated.stand_top_height_mm},
                {"stand_height_given", r.isolated.stand_height_given},
                {"roof_trim_top_height_mm", r.isolated.roof_trim_top_height_mm},
+               {"plate", r.plate ? nlohmann::json{{"thickness_mm", r.plate->thickness_mm},
+                                                  {"hull_thickness_mm", r.plate->hull_thickness_mm},
+                                                  {"points_pressed", r.plate->points_pressed},
+                                                  {"normal", {r.plate->normal.x(), r.plate->normal.y(), r.plate->normal.z()}}}
+                                 : nlohmann::json(nullptr)},
                {"seconds", {{"silhouettes", silhouette_seconds}, {"carving", carve_seconds}, {"wrap", wrap_seconds},
                             {"total", r.seconds}}}};
   write_file_atomic(o.workdir / "mesh.json", r.summary.dump(2) + "\n");

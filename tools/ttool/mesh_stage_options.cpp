@@ -30,6 +30,11 @@ void add_mesh_stage_options(CLI::App* command, MeshStageCliOptions& o, bool requ
                       "automatically, which fails when the tool is wider than the stand)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 500.0));
+  command->add_option("--plate-thickness", o.plate_thickness_mm,
+                      "A flat tool's (saw blade's, chain bar's) thickness, mm, as a calliper measures it: the hull "
+                      "is pressed to it, since no photo sees the blade edge-on (0: not a flat tool)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 50.0));
   command->add_option("--voxel", o.voxel_mm, "Finest carving cell, mm")->capture_default_str()->check(CLI::Range(0.05, 5.0));
   command->add_option("--alpha", o.alpha_mm, "Alpha of the CGAL wrap, mm (0: 6 x the finest carving cell, docs/scan.md)")
       ->capture_default_str()
@@ -54,6 +59,7 @@ scan::MeshStageOptions to_mesh_stage_options(const MeshStageCliOptions& o) {
   s.point_cloud_unit_scale = o.point_cloud_unit_scale;
   s.hidden_length_mm = o.hidden_length_mm;
   s.isolation.stand_height_mm = o.stand_height_mm;
+  s.plate_thickness_mm = o.plate_thickness_mm;
   s.hull.voxel_mm = o.voxel_mm;
   s.wrap.max_triangles = o.triangles;
   s.wrap.alpha_mm = o.alpha_mm;

@@ -14,6 +14,7 @@ struct MeshStageCliOptions {
   double point_cloud_unit_scale = 1.0;
   double hidden_length_mm = 0.0;
   double stand_height_mm = 0.0;  // 0: find the stand's top automatically
+  double plate_thickness_mm = 0.0;  // 0: not a flat tool
   double voxel_mm = 0.25;
   double alpha_mm = 0.0;  // 0: automatic (docs/wrap.md)
   // 1, not the library's automatic -1: measured better on rendered captures (docs/scan.md).

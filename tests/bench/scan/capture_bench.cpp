@@ -132,6 +132,11 @@ int main(int argc, char** argv) {
                  "`library add-mesh FILE --id ID --units m --typology T --canonical-frame TIP` (T: the typology "
                  "ID starts with; TIP: the file's axis towards the tip, e.g. +x); list its ID in --tools too")
       ->allow_extra_args(false);
+  std::vector<std::string> plate_args;
+  app.add_option("--plate", plate_args,
+                 "ID=MM: a flat tool's thickness as a user measures it with a calliper, passed to its scan as "
+                 "--plate-thickness MM (e.g. circular_saw_blade_makita_190=1.4)")
+      ->allow_extra_args(false);
   app.add_option("--spp", s.spp, "Samples per pixel of the renders")->capture_default_str();
   app.add_option("--work", s.work, "Scratch folder (renders are reused when their recipe is unchanged)")
       ->capture_default_str();
@@ -155,6 +160,17 @@ int main(int argc, char** argv) {
   app.add_option("--iou-views", iou_views, "Random views of TTool's camera for the silhouette IoU (--mesh)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  std::map<std::string, double> plate_mm;
+  for (const auto& a : plate_args) {
+    const auto eq = a.find('=');
+    char* end = nullptr;
+    const double mm = eq == std::string::npos ? 0.0 : std::strtod(a.c_str() + eq + 1, &end);
+    if (eq == std::string::npos || !(mm > 0.0) || *end != '\0') {
+      std::fprintf(stderr, "error: --plate %s is not ID=MM; give e.g. circular_saw_blade_makita_190=1.4.\n", a.c_str());
+      return 1;
+    }
+    plate_mm[a.substr(0, eq)] = mm;
+  }
   if (quick) {
     s.width = 640;
     s.height = 480;
@@ -249,6 +265,7 @@ int main(int argc, char** argv) {
       if (s.mesh) {
         mesh_args = fmt::format("--tool {} --library '{}' --overwrite --stand-height {} --hidden-length {} {}", s.tools[k],
                                 scan_library.string(), s.stand_height_mm, s.stand_insert_mm, extra_mesh_args);
+        if (plate_mm.count(s.tools[k])) mesh_args += fmt::format(" --plate-thickness {}", plate_mm.at(s.tools[k]));
       }
       if (s.mesh && oracle_masks) {
         // The renderer's full tool silhouette of image i of scene k is bop/train_pbr/<k>/mask/<i>_000000.png.

@@ -13,6 +13,7 @@
 #include "ttool/core/triangle_mesh.hpp"
 #include "ttool/mesh/canonical_frame.hpp"
 #include "ttool/mesh/isolate.hpp"
+#include "ttool/mesh/plate.hpp"
 #include "ttool/mesh/silhouette.hpp"
 #include "ttool/mesh/visual_hull.hpp"
 #include "ttool/mesh/wrap.hpp"
@@ -33,6 +34,9 @@ struct MeshStageOptions {
   // visible point. Measure it (or push the bit in to a marked depth).
   double hidden_length_mm = 0.0;
   double capture_height_mm = 350.0;             // how high above the board the tool may reach
+  // A flat tool's thickness (mm), measured with a calliper: the hull's points are pressed into a
+  // slab this thick around its mid-plane (mesh/plate.hpp). 0 = not a plate.
+  double plate_thickness_mm = 0.0;
   mesh::SilhouetteOptions silhouettes;
   mesh::HullOptions hull;                       // bounds come from the capture volume
   mesh::IsolationOptions isolation;
@@ -48,6 +52,7 @@ struct MeshStageResult {
   std::vector<mesh::Silhouette> silhouettes;  // per registered photo, same order
   mesh::CarveStats carve;
   mesh::IsolatedTool isolated;        // points cleared after use; the stand cut and profile stay
+  std::optional<mesh::PlateFit> plate;  // with plate_thickness_mm
   mesh::WrapReport wrap;
   mesh::CanonicalFrame frame;
   std::optional<std::filesystem::path> report;  // WORKDIR/report.html

@@ -1,0 +1,85 @@
+// The plate press on the lens a visual hull leaves of a disc: two spherical caps meeting at the
+// disc's rim, around a tilted mid-plane, thick in the middle and thin at the rim.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "ttool/core/error.hpp"
+#include "ttool/mesh/plate.hpp"
+
+namespace {
+
+struct Lens {
+  Eigen::Vector3d centre{40, -10, -70};
+  Eigen::Vector3d normal = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 0).normalized()) * Eigen::Vector3d::UnitX();
+  double radius = 50.0;       // the disc's rim
+  double half_thick = 9.0;    // the lens's half thickness at the centre
+  // Height of the lens surface above the mid-plane at distance r from the axis (a spherical cap).
+  double cap(double r) const {
+    const double R = (radius * radius + half_thick * half_thick) / (2.0 * half_thick);
+    return std::sqrt(std::max(0.0, R * R - r * r)) - (R - half_thick);
+  }
+};
+
+ttool::mesh::IsolatedTool lens_tool(const Lens& lens) {
+  ttool::mesh::IsolatedTool tool;
+  auto& g = tool.region;
+  g.cell_mm = 1.0;
+  g.origin_mm = lens.centre - Eigen::Vector3d::Constant(60);
+  g.size = Eigen::Vector3i::Constant(120);
+  g.occupied.assign(static_cast<std::size_t>(g.size.prod()), 0);
+  const Eigen::Vector3d u = lens.normal.unitOrthogonal(), v = lens.normal.cross(u);
+  for (int k = 0; k < g.size.z(); ++k)
+    for (int j = 0; j < g.size.y(); ++j)
+      for (int i = 0; i < g.size.x(); ++i) {
+        const Eigen::Vector3d d = g.centre(i, j, k) - lens.centre;
+        const double h = d.dot(lens.normal), r = std::hypot(d.dot(u), d.dot(v));
+        if (r < lens.radius && std::abs(h) <= lens.cap(r)) g.occupied[g.index(i, j, k)] = 1;
+      }
+  // Surface points on both caps, about 0.5 mm apart.
+  for (double r = 0.25; r < lens.radius; r += 0.5) {
+    const int around = std::max(8, static_cast<int>(2 * M_PI * r / 0.5));
+    for (int a = 0; a < around; ++a) {
+      const double phi = 2 * M_PI * a / around;
+      const Eigen::Vector3d in_plane = r * (std::cos(phi) * u + std::sin(phi) * v);
+      for (double side : {1.0, -1.0}) {
+        tool.points.push_back(lens.centre + in_plane + side * lens.cap(r) * lens.normal);
+        tool.normals.push_back(side * lens.normal);
+      }
+    }
+  }
+  return tool;
+}
+
+TEST(PlatePress, FindsTheLensMidPlaneAndPressesItToTheGivenThickness) {
+  const Lens lens;
+  ttool::mesh::IsolatedTool tool = lens_tool(lens);
+  const std::size_t points = tool.points.size();
+  std::size_t inside = 0;  // within the slab before: the rim, where the lens is thinner than the blade
+  for (const auto& p : tool.points) inside += std::abs((p - lens.centre).dot(lens.normal)) <= 0.7;
+  const ttool::mesh::PlateFit fit = ttool::mesh::press_into_plate(tool, 1.4);
+  EXPECT_LT(std::acos(std::min(1.0, std::abs(fit.normal.dot(lens.normal)))) * 180 / M_PI, 0.5);
+  EXPECT_LT(std::abs((fit.centre_mm - lens.centre).dot(lens.normal)), 0.2) << "mid-plane offset, mm";
+  EXPECT_NEAR(fit.hull_thickness_mm, 2 * lens.half_thick, 1.5);
+  EXPECT_EQ(tool.points.size(), points);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < tool.points.size(); ++i) {
+    const double h = (tool.points[i] - lens.centre).dot(lens.normal);
+    worst = std::max(worst, std::abs(h));
+    EXPECT_GT(tool.normals[i].dot(h >= 0 ? lens.normal : -lens.normal), 0.99) << "pressed normals point outward";
+  }
+  EXPECT_LT(worst, 0.7 + 0.2) << "every point within the 1.4 mm slab (plus the plane's error)";
+  // Only the rim keeps its points; the fitted plane is a little off the true one, so the counts
+  // agree to 1 %.
+  EXPECT_NEAR(static_cast<double>(fit.points_pressed + inside), static_cast<double>(points), 0.01 * points);
+  EXPECT_LT(static_cast<double>(inside), 0.1 * static_cast<double>(points));
+}
+
+TEST(PlatePress, RefusesAThicknessThatIsNotOne) {
+  ttool::mesh::IsolatedTool tool = lens_tool(Lens{});
+  EXPECT_THROW(ttool::mesh::press_into_plate(tool, 0.0), ttool::Error);
+  EXPECT_THROW(ttool::mesh::press_into_plate(tool, std::nan("")), ttool::Error);
+}
+
+}  // namespace
