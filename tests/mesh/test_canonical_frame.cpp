@@ -118,6 +118,50 @@ TEST(CanonicalFrame, CircularSawBladeArborAxisCentreAndToothDirection) {
   }
 }
 
+// A toothed disc with the chord its slotted stand hides cut off, as a scan gives it: a prism on
+// a star-shaped outline (sawtooth rim of radius `radius`, flat below y = cut - radius).
+ttool::TriangleMesh cut_toothed_disc(double radius, int teeth, double tooth_mm, double cut_mm, double thickness) {
+  ttool::TriangleMesh m;
+  const int n = 1440;
+  for (double z : {-0.5 * thickness, 0.5 * thickness}) {
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * M_PI * i / n;
+      const double along = std::fmod(a * teeth / (2 * M_PI), 1.0);
+      double r = radius - tooth_mm * along;
+      if (std::sin(a) < 0.0) r = std::min(r, (radius - cut_mm) / -std::sin(a));
+      m.vertices.emplace_back(r * std::cos(a), r * std::sin(a), z);
+    }
+    m.vertices.emplace_back(0, 0, z);
+  }
+  const int bottom_centre = n, top = n + 1, top_centre = 2 * n + 1;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    m.faces.push_back({top_centre, top + i, top + j});
+    m.faces.push_back({bottom_centre, j, i});
+    m.faces.push_back({i, j, top + j});
+    m.faces.push_back({i, top + j, top + i});
+  }
+  return m;
+}
+
+TEST(CanonicalFrame, ScannedBladeWithTheStandsChordCutOffKeepsItsCentre) {
+  // 190 mm over the teeth, 24 teeth of 6 mm, the lowest 25 mm hidden in the stand.
+  const ttool::TriangleMesh blade = cut_toothed_disc(95.0, 24, 6.0, 25.0, 1.4);
+  for (std::uint64_t seed : {3, 4}) {
+    const Eigen::Isometry3d input_from_blade = random_motion(seed);
+    CanonicalFrameOptions options;
+    options.shape = ToolShape::disc;
+    options.up = input_from_blade.linear() * Eigen::Vector3d::UnitY();
+    const CanonicalFrame frame = canonical_frame(transformed_mesh(blade, input_from_blade), options);
+    const Eigen::Vector3d centre = frame.canonical_from_input * input_from_blade.translation();
+    std::printf("[ figures  ] cut blade, seed %d: centre off by %.3f mm, diameter %.3f mm, thickness %.3f mm\n",
+                static_cast<int>(seed), centre.norm(), frame.diameter_mm, frame.length_mm);
+    EXPECT_LT(centre.norm(), 0.3) << "the centre of the tooth circle, not of the cut disc's area";
+    EXPECT_NEAR(frame.diameter_mm, 190.0, 0.3);
+    EXPECT_NEAR(frame.length_mm, 1.4, 0.01);
+  }
+}
+
 TEST(CanonicalFrame, HiddenShankMovesTheOriginDownTheAxis) {
   const auto model = catalogue_model("twist_drill_bit_32_165");
   CanonicalFrameOptions options;
