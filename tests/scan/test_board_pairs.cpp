@@ -6,35 +6,16 @@
 #include <random>
 #include <set>
 
+#include "board_scene_fixture.hpp"
 #include "ttool/scan/board_pairs.hpp"
 
 namespace {
 
 using ttool::scale::Board;
 
-Board test_board() {
-  ttool::scale::BoardSpec s;
-  s.layout = ttool::scale::BoardLayout::Charuco;
-  s.rows = 7;
-  s.cols = 9;
-  s.square_mm = 30;
-  s.marker_mm = 22;
-  return ttool::scale::make_board(s);
-}
 
 const ttool::Camera kCamera = ttool::Camera::radial_tangential(1600, 1200, 1400, 1400, 799.5, 599.5, {-0.2, 0.05, 0, 0});
 
-Eigen::Isometry3d looking_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(z).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Matrix3d world_from_cam;
-  world_from_cam << x, y, z;
-  Eigen::Isometry3d cam_from_world = Eigen::Isometry3d::Identity();
-  cam_from_world.linear() = world_from_cam.transpose();
-  cam_from_world.translation() = -world_from_cam.transpose() * eye;
-  return cam_from_world;
-}
 
 struct Capture {
   std::vector<std::string> names;
@@ -57,7 +38,7 @@ Capture ring_capture(const Board& board, double noise_px) {
       const Eigen::Vector3d eye =
           c.target + 400.0 * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), -std::sin(el));
       const std::string name = "ring" + std::to_string(static_cast<int>(elevation)) + "_" + std::to_string(k) + ".jpg";
-      const Eigen::Isometry3d T = looking_at(eye, c.target);
+      const Eigen::Isometry3d T = ttool::test::camera_looking_at(eye, c.target);
       ttool::scale::BoardDetection d;
       for (const auto& p : board.all_corners()) {
         const auto px = kCamera.project(T * p.position_mm);
@@ -77,7 +58,7 @@ double view_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const 
 }
 
 TEST(BoardPairs, BoardCornersPlaceEveryCameraWithinAMillimetre) {
-  const Board board = test_board();
+  const Board board = ttool::test::charuco_7x9_board();
   const Capture c = ring_capture(board, 0.3);
   const auto views = ttool::scan::board_views(c.detections, board, kCamera);
   ASSERT_EQ(views.size(), c.names.size());
@@ -87,7 +68,7 @@ TEST(BoardPairs, BoardCornersPlaceEveryCameraWithinAMillimetre) {
 }
 
 TEST(BoardPairs, PlanMatchesNearbyViewsOnlyAndStaysConnected) {
-  const Board board = test_board();
+  const Board board = ttool::test::charuco_7x9_board();
   const Capture c = ring_capture(board, 0.3);
   ttool::scan::PairPlanOptions options;
   const auto plan = ttool::scan::plan_pairs(c.names, ttool::scan::board_views(c.detections, board, kCamera), options);
@@ -123,7 +104,7 @@ TEST(BoardPairs, PlanMatchesNearbyViewsOnlyAndStaysConnected) {
 }
 
 TEST(BoardPairs, PhotoWithoutTheBoardIsMatchedWithEveryOther) {
-  const Board board = test_board();
+  const Board board = ttool::test::charuco_7x9_board();
   Capture c = ring_capture(board, 0.3);
   const std::string hidden = c.names[5];
   c.detections[hidden].corners.clear();
@@ -143,7 +124,7 @@ TEST(BoardPairs, PhotoWithoutTheBoardIsMatchedWithEveryOther) {
 }
 
 TEST(BoardPairs, MisdetectedCornersDoNotMakeAPose) {
-  const Board board = test_board();
+  const Board board = ttool::test::charuco_7x9_board();
   Capture c = ring_capture(board, 0.3);
   const std::string wrong = c.names[3];
   auto& corners = c.detections[wrong].corners;

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "board_scene_fixture.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/scan/model_scale.hpp"
 
@@ -11,27 +12,7 @@ namespace {
 
 using ttool::scale::Board;
 
-Board test_board() {
-  ttool::scale::BoardSpec s;
-  s.layout = ttool::scale::BoardLayout::Charuco;
-  s.rows = 7;
-  s.cols = 9;
-  s.square_mm = 30;
-  s.marker_mm = 22;
-  return ttool::scale::make_board(s);
-}
 
-Eigen::Isometry3d looking_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  const Eigen::Vector3d x = Eigen::Vector3d::UnitY().cross(z).normalized();
-  const Eigen::Vector3d y = z.cross(x);
-  Eigen::Matrix3d world_from_cam;
-  world_from_cam << x, y, z;
-  Eigen::Isometry3d cam_from_world = Eigen::Isometry3d::Identity();
-  cam_from_world.linear() = world_from_cam.transpose();
-  cam_from_world.translation() = -world_from_cam.transpose() * eye;
-  return cam_from_world;
-}
 
 struct Scene {
   ttool::SparseModel metric;  // board frame, mm
@@ -52,7 +33,7 @@ Scene board_scene(const Board& board, int photos, double noise_px, std::uint32_t
     image.image_id = i + 1;
     image.camera_id = 1;
     image.name = "photo" + std::to_string(i) + ".jpg";
-    image.camera_from_world = looking_at(eye, centre);
+    image.camera_from_world = ttool::test::camera_looking_at(eye, centre);
     ttool::scale::BoardDetection d;
     for (const auto& c : board.chessboard_corners) {
       const auto px = camera.project(image.camera_from_world * c.position_mm);
@@ -67,7 +48,7 @@ Scene board_scene(const Board& board, int photos, double noise_px, std::uint32_t
 }
 
 TEST(ModelScale, RecoversScaleAndBoardFrameFromAnArbitrarySfmFrame) {
-  const Board board = test_board();
+  const Board board = ttool::test::charuco_7x9_board();
   const Scene scene = board_scene(board, 10, 0.2, 5);
   // COLMAP's frame: 1 unit = 173.2 mm, rotated and shifted.
   const double mm_per_unit = 173.2;
@@ -105,7 +86,7 @@ TEST(ModelScale, RecoversScaleAndBoardFrameFromAnArbitrarySfmFrame) {
 }
 
 TEST(ModelScale, BoardInOnePhotoOnlyIsRefused) {
-  const Board board = test_board();
+  const Board board = ttool::test::charuco_7x9_board();
   Scene scene = board_scene(board, 4, 0.2, 6);
   for (auto& [name, d] : scene.detections)
     if (name != "photo0.jpg") d.corners.clear();
@@ -118,7 +99,7 @@ TEST(ModelScale, BoardInOnePhotoOnlyIsRefused) {
 }
 
 TEST(ModelScale, TooFewCornersIsRefused) {
-  const Board board = test_board();
+  const Board board = ttool::test::charuco_7x9_board();
   Scene scene = board_scene(board, 4, 0.2, 7);
   for (auto& [name, d] : scene.detections) d.corners.resize(std::min<std::size_t>(d.corners.size(), 5));
   try {
