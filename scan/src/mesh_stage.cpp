@@ -245,8 +245,10 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
   }
   if (o.plate_thickness_mm > 0.0) {
     r.plate = mesh::press_into_plate(tool, o.plate_thickness_mm);
-    spdlog::info("pressed {} of {} points into a {:.2f} mm plate (the hull was {:.1f} mm thick)", r.plate->points_pressed,
-                 tool.points.size(), r.plate->thickness_mm, r.plate->hull_thickness_mm);
+    spdlog::info("pressed {} points into a {:.2f} mm plate and dropped {} beyond its outline (the hull was {:.1f} mm "
+                 "thick); {} points left",
+                 r.plate->points_pressed, r.plate->thickness_mm, r.plate->points_dropped, r.plate->hull_thickness_mm,
+                 tool.points.size());
   }
   const double carve_seconds = seconds_since(step);
 
@@ -338,6 +340,7 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
                {"plate", r.plate ? nlohmann::json{{"thickness_mm", r.plate->thickness_mm},
                                                   {"hull_thickness_mm", r.plate->hull_thickness_mm},
                                                   {"points_pressed", r.plate->points_pressed},
+                                                  {"points_dropped", r.plate->points_dropped},
                                                   {"normal", {r.plate->normal.x(), r.plate->normal.y(), r.plate->normal.z()}}}
                                  : nlohmann::json(nullptr)},
                {"seconds", {{"silhouettes", silhouette_seconds}, {"carving", carve_seconds}, {"wrap", wrap_seconds},

@@ -76,6 +76,28 @@ TEST(PlatePress, FindsTheLensMidPlaneAndPressesItToTheGivenThickness) {
   EXPECT_LT(static_cast<double>(inside), 0.1 * static_cast<double>(points));
 }
 
+TEST(PlatePress, DropsLensPointsBeyondTheOutline) {
+  const Lens lens;
+  ttool::mesh::IsolatedTool tool = lens_tool(lens);
+  const std::size_t points = tool.points.size();
+  // Off the plane a hull can reach past the rim where no photo saw it edge-on: 5 mm up, 58 mm out.
+  const Eigen::Vector3d u = lens.normal.unitOrthogonal();
+  for (int k = 0; k < 50; ++k) {
+    tool.points.push_back(lens.centre + 5.0 * lens.normal + (58.0 + 0.1 * k) * u);
+    tool.normals.push_back(lens.normal);
+  }
+  const ttool::mesh::PlateFit fit = ttool::mesh::press_into_plate(tool, 1.4);
+  EXPECT_EQ(fit.points_dropped, 50u);
+  EXPECT_EQ(tool.points.size(), points);
+  EXPECT_EQ(tool.normals.size(), points);
+  double widest = 0.0;
+  for (const auto& p : tool.points) {
+    const Eigen::Vector3d d = p - lens.centre;
+    widest = std::max(widest, (d - d.dot(lens.normal) * lens.normal).norm());
+  }
+  EXPECT_LT(widest, lens.radius + 0.01);
+}
+
 TEST(PlatePress, RefusesAThicknessThatIsNotOne) {
   ttool::mesh::IsolatedTool tool = lens_tool(Lens{});
   EXPECT_THROW(ttool::mesh::press_into_plate(tool, 0.0), ttool::Error);

@@ -27,6 +27,16 @@ Eigen::Vector3d least_spread(const Eigen::Matrix3d& scatter) {
   return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvectors().col(0).normalized();
 }
 
+// A cell centre within one cell of the plane may miss a thin lens, so any neighbour counts.
+bool near_region(const OccupancyGrid& region, const Eigen::Vector3d& p) {
+  const Eigen::Vector3i c = region.cell_of(p);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        if (region.at(c.x() + dx, c.y() + dy, c.z() + dz)) return true;
+  return false;
+}
+
 }  // namespace
 
 PlateFit fit_plate_midplane(const OccupancyGrid& region) {
@@ -83,14 +93,31 @@ PlateFit press_into_plate(IsolatedTool& tool, double thickness_mm) {
   PlateFit fit = fit_plate_midplane(tool.region);
   fit.thickness_mm = thickness_mm;
   const double half = 0.5 * thickness_mm;
+  const bool with_normals = tool.normals.size() == tool.points.size();
+  std::size_t kept = 0;
   for (std::size_t i = 0; i < tool.points.size(); ++i) {
-    const double h = (tool.points[i] - fit.centre_mm).dot(fit.normal);
-    if (std::abs(h) <= half) continue;
-    const double side = h > 0.0 ? 1.0 : -1.0;
-    tool.points[i] -= (h - side * half) * fit.normal;
-    if (i < tool.normals.size()) tool.normals[i] = side * fit.normal;
-    ++fit.points_pressed;
+    Eigen::Vector3d p = tool.points[i];
+    Eigen::Vector3d n = with_normals ? tool.normals[i] : Eigen::Vector3d::Zero();
+    const double h = (p - fit.centre_mm).dot(fit.normal);
+    if (std::abs(h) > half) {
+      // Off the plane the lens reaches beyond the blade's outline (only the views that see that
+      // point edge-on could carve it); the outline is where the lens crosses the mid-plane.
+      const Eigen::Vector3d on_mid_plane = p - h * fit.normal;
+      if (!near_region(tool.region, on_mid_plane)) {
+        ++fit.points_dropped;
+        continue;
+      }
+      const double side = h > 0.0 ? 1.0 : -1.0;
+      p -= (h - side * half) * fit.normal;
+      n = side * fit.normal;
+      ++fit.points_pressed;
+    }
+    tool.points[kept] = p;
+    if (with_normals) tool.normals[kept] = n;
+    ++kept;
   }
+  tool.points.resize(kept);
+  if (with_normals) tool.normals.resize(kept);
   return fit;
 }
 

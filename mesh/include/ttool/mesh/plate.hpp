@@ -17,7 +17,8 @@ struct PlateFit {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();    // the plate's normal (unit)
   double thickness_mm = 0.0;       // the slab the points were pressed into
   double hull_thickness_mm = 0.0;  // the hull's largest extent along the normal, before
-  std::size_t points_pressed = 0;  // points moved onto a face (the rest lay inside the slab)
+  std::size_t points_pressed = 0;  // points moved onto a face
+  std::size_t points_dropped = 0;  // off-plane points beyond the outline at the mid-plane
 };
 
 // The mid-plane of a thin part's carved region: the normal is the direction of least spread of
@@ -26,7 +27,9 @@ struct PlateFit {
 PlateFit fit_plate_midplane(const OccupancyGrid& region);
 
 // Moves every surface point of `tool` farther than thickness/2 from the mid-plane onto the face
-// on its side, with that face's normal. Throws ttool::Error for a thickness that is not positive.
+// on its side, with that face's normal, and drops those whose foot on the mid-plane lies outside
+// the carved region there (the lens reaches past the blade's rim off the plane). Throws
+// ttool::Error for a thickness that is not positive.
 PlateFit press_into_plate(IsolatedTool& tool, double thickness_mm);
 
 }  // namespace ttool::mesh
