@@ -19,7 +19,7 @@ namespace {
 // which matters for the scale, does not matter for choosing pairs.
 std::optional<BoardView> pose_from_corners(const scale::BoardDetection& detection,
                                            const std::unordered_map<int, Eigen::Vector3d>& board_xyz,
-                                           const scale::Board& board, const Camera& camera,
+                                           const Camera& camera,
                                            const BoardViewOptions& options, std::string& why) {
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> normalised;
@@ -39,10 +39,11 @@ std::optional<BoardView> pose_from_corners(const scale::BoardDetection& detectio
     used.insert(c.corner_id);
   }
   for (const auto& m : detection.markers) {
-    const scale::BoardMarker* bm = board.find_marker(m.id);
-    if (!bm) continue;
-    for (int k = 0; k < 4; ++k)
-      if (!used.count(scale::marker_corner_id(m.id, k))) add(bm->corners_mm[k], m.corners[k]);
+    for (int k = 0; k < 4; ++k) {
+      const int id = scale::marker_corner_id(m.id, k);
+      const auto at = board_xyz.find(id);
+      if (at != board_xyz.end() && !used.count(id)) add(at->second, m.corners[k]);
+    }
   }
   if (static_cast<int>(object.size()) < std::max(options.min_corners, 4)) {
     why = fmt::format("{} board corners", object.size());
@@ -110,12 +111,12 @@ std::map<std::string, BoardView> board_views(const std::map<std::string, scale::
                                              const scale::Board& board, const Camera& camera,
                                              const BoardViewOptions& options,
                                              std::map<std::string, std::string>* not_placed) {
-  std::unordered_map<int, Eigen::Vector3d> board_xyz;
+  std::unordered_map<int, Eigen::Vector3d> board_xyz;  // chessboard and marker corners, by corner id
   for (const auto& p : board.all_corners()) board_xyz.emplace(p.id, p.position_mm);
   std::map<std::string, BoardView> views;
   for (const auto& [name, detection] : detections) {
     std::string why;
-    if (auto view = pose_from_corners(detection, board_xyz, board, camera, options, why))
+    if (auto view = pose_from_corners(detection, board_xyz, camera, options, why))
       views.emplace(name, *view);
     else if (not_placed)
       (*not_placed)[name] = why;
