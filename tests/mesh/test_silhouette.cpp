@@ -155,6 +155,39 @@ TEST(Silhouette, SeveralViewsAreBoundedByEachOther) {
   }
 }
 
+TEST(Silhouette, AShadowOnPlainPaperIsToldFromTheObjectByTheOtherViews) {
+  // A shadow beside the cylinder, over white squares whose middles have no print for the texture
+  // test: one view calls it only "darker"; the other views see the same board points alike.
+  const Eigen::AlignedBox2d shadow(Eigen::Vector2d(72.0, 62.0), Eigen::Vector2d(118.0, 118.0));
+  std::vector<mesh::SilhouetteView> views;
+  std::vector<cv::Mat> truths, shadowed;
+  mesh::BoardAppearance board;
+  for (int i = 0; i < 6; ++i) {
+    const auto camera = test::camera_looking_at_board(i % 2 ? 60.0 : 35.0, 60.0 * i, 300.0);
+    const auto scene = photograph(camera, 8.0, 70.0, 230.0, 30.0, {60, 110, 150}, shadow, 0.5);
+    const auto lit = photograph(camera, 8.0, 70.0);
+    views.push_back({scene.photo, scene.camera, scene.camera_from_world});
+    truths.push_back(scene.truth);
+    cv::Mat differs;
+    cv::absdiff(scene.photo, lit.photo, differs);
+    cv::cvtColor(differs, differs, cv::COLOR_BGR2GRAY);
+    shadowed.push_back((differs > 20) & (scene.truth == 0));
+    board = scene.board;
+  }
+  const auto silhouettes = mesh::segment_silhouettes(views, board, mesh::default_capture_volume(board));
+  double kept = 0.0, shadow_pixels = 0.0;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    kept += cv::countNonZero(silhouettes[i].mask & shadowed[i]);
+    shadow_pixels += cv::countNonZero(shadowed[i]);
+    const double missed = cv::countNonZero((truths[i] > 0) & (silhouettes[i].mask == 0)) / static_cast<double>(cv::countNonZero(truths[i]));
+    EXPECT_LT(missed, 0.05) << "view " << i;
+  }
+  ASSERT_GT(shadow_pixels, 3000.0) << "the views must see the shadow";
+  std::cout << "shadow pixels kept in the masks: " << kept / shadow_pixels << " of " << shadow_pixels << "\n";
+  // Measured 0.025 (0.34 when "darker" paper was only probable object).
+  EXPECT_LT(kept / shadow_pixels, 0.08);
+}
+
 TEST(Silhouette, WrongPhotoSizeIsRefused) {
   const auto scene = photograph(test::camera_looking_at_board(40.0, 10.0, 300.0), 0.0, 0.0);
   cv::Mat small;

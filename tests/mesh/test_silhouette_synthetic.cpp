@@ -50,7 +50,7 @@ Eigen::Isometry3d camera_looking_at_board(double elevation_deg, double azimuth_d
 }
 
 SyntheticScene photograph(const Eigen::Isometry3d& camera_from_world, double radius_mm, double height_mm, double white,
-                          double black, cv::Vec3b table_bgr) {
+                          double black, cv::Vec3b table_bgr, const Eigen::AlignedBox2d& shadow_mm, double shadow_factor) {
   SyntheticScene scene;
   scene.camera_from_world = camera_from_world;
   scene.board = checker_board();
@@ -86,6 +86,13 @@ SyntheticScene photograph(const Eigen::Isometry3d& camera_from_world, double rad
       cv::Vec3f colour;
       // warpPerspective already weighted the print by its coverage (border 0): add the table's share.
       for (int k = 0; k < 3; ++k) colour[k] = page_gray.at<float>(v, u) + (1 - c) * table_bgr[k];
+      if (!shadow_mm.isEmpty()) {
+        const Eigen::Vector3d d = world_from_camera.linear() * camera.unproject(Eigen::Vector2d(u, v)).value();
+        if (d.z() > 0.0) {
+          const Eigen::Vector3d on_plane = origin + (-origin.z() / d.z()) * d;
+          if (shadow_mm.contains(on_plane.head<2>())) colour *= static_cast<float>(shadow_factor);
+        }
+      }
       // The cylinder |(x, y) - axis| = r, -height <= z <= 0: nearest hit along the pixel's ray.
       if (radius_mm > 0.0) {
         const Eigen::Vector3d d = world_from_camera.linear() * camera.unproject(Eigen::Vector2d(u, v)).value();

@@ -26,8 +26,11 @@ Eigen::Isometry3d camera_looking_at_board(double elevation_deg, double azimuth_d
 // The board photographed with paper at `white` and ink at `black` (grey levels) on a table of
 // colour `table_bgr`; with a cylinder of `radius_mm` x `height_mm` standing at the board centre
 // when radius_mm > 0 (its colour varies along its height, as a metal's reflections do).
+// A shadow falls on the board plane inside `shadow_mm` (board x, y): the light there is scaled by
+// `shadow_factor`, the same board points in every photo, as a shadow cast by a fixed lamp is.
 SyntheticScene photograph(const Eigen::Isometry3d& camera_from_world, double radius_mm, double height_mm,
-                          double white = 230.0, double black = 30.0, cv::Vec3b table_bgr = {60, 110, 150});
+                          double white = 230.0, double black = 30.0, cv::Vec3b table_bgr = {60, 110, 150},
+                          const Eigen::AlignedBox2d& shadow_mm = Eigen::AlignedBox2d(), double shadow_factor = 0.5);
 
 double iou(const cv::Mat& a, const cv::Mat& b);
 

@@ -52,7 +52,7 @@ std::vector<cv::Mat> object_bounds(const std::vector<ViewEvidence>& views, const
   std::vector<cv::Mat> clear;
   for (const ViewEvidence& view : views) {
     cv::Mat distance;
-    cv::distanceTransform((view.verdicts == kBoard) | (view.verdicts == kTable), distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    cv::distanceTransform((view.verdicts == kBoard) | (view.verdicts == kTable) | (view.verdicts == kShadow), distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
     clear.push_back(distance);
   }
   const std::size_t layer = static_cast<std::size_t>(grid.nx) * grid.ny;

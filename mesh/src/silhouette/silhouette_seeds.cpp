@@ -98,8 +98,9 @@ cv::Mat silhouette_seeds(const cv::Mat& verdicts, const PixelRays& rays, const S
   seeds.setTo(cv::GC_PR_FGD, object | (verdicts == kDarker));
   seeds.setTo(cv::GC_FGD, eroded(object, 1));
   seeds.setTo(cv::GC_BGD, eroded(verdicts == kBoard, window / 2 + 1));
-  seeds.setTo(cv::GC_PR_BGD, verdicts == kTable);
-  seeds.setTo(cv::GC_BGD, eroded(verdicts == kTable, 2));
+  const cv::Mat plane_seen = (verdicts == kTable) | (verdicts == kShadow);
+  seeds.setTo(cv::GC_PR_BGD, plane_seen);
+  seeds.setTo(cv::GC_BGD, eroded(plane_seen, 2));
   if (!bound.empty()) {
     // Inside the bound, off the page, with no table pixel near: the table test found the ray
     // blocked, and the other views left the space there: the object itself.

@@ -1,6 +1,7 @@
 // The table beyond the page, recognised by the views themselves: a table point looks alike from
 // every camera that sees it, while a ray blocked by the tool shows the tool, whose colour differs
-// from the table colour the other views see at the point behind it.
+// from the table colour the other views see at the point behind it. A shadow on plain paper is the
+// same case on the page: the board cannot tell it from a dark object, the other views can.
 #include <tbb/parallel_for.h>
 
 #include <opencv2/imgproc.hpp>
@@ -59,7 +60,8 @@ void mark_table_pixels(const std::vector<SilhouetteView>& views, const std::vect
       auto* verdict = out.ptr<std::uint8_t>(v);
       for (int u = 0; u < out.cols; ++u) {
         // Outside the volume's projection nothing can be object anyway.
-        if (verdict[u] != kOffPage || !inside[u] || !std::isfinite(xy[u][0])) continue;
+        const bool off_page = verdict[u] == kOffPage;
+        if ((!off_page && verdict[u] != kDarker) || !inside[u] || !std::isfinite(xy[u][0])) continue;
         const Eigen::Vector3d point(xy[u][0], xy[u][1], 0.0);
         int agreeing = 0;
         for (const std::size_t b : others) {
@@ -67,11 +69,16 @@ void mark_table_pixels(const std::vector<SilhouetteView>& views, const std::vect
           if (p_cam.z() <= 0.0) continue;
           const auto q = views[b].camera.project(p_cam);
           if (!q || q->x() < 0.0 || q->y() < 0.0 || q->x() > views[b].bgr.cols - 1.0 || q->y() > views[b].bgr.rows - 1.0) continue;
+          // A shadow's other view must not see an object there: a dark tool face can match a shadow's grey.
+          if (!off_page && verdicts[b].at<std::uint8_t>(static_cast<int>(std::lround(q->y())),
+                                                        static_cast<int>(std::lround(q->x()))) == kObject) {
+            continue;
+          }
           const cv::Vec3f difference = bilinear(blurred[b], q->x(), q->y()) - colour[u];
           const float largest = std::max({std::abs(difference[0]), std::abs(difference[1]), std::abs(difference[2])});
           if (largest <= options.table_colour_tolerance && ++agreeing >= options.table_min_agreeing_views) break;
         }
-        if (agreeing >= options.table_min_agreeing_views) verdict[u] = kTable;
+        if (agreeing >= options.table_min_agreeing_views) verdict[u] = off_page ? kTable : kShadow;
       }
     }
     marked[a] = out;

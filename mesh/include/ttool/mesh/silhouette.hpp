@@ -154,6 +154,8 @@ enum BoardVerdict : std::uint8_t {
   kUndecided = 4,  // between the thresholds
   kTable = 5,      // off the page, but other views see the same colour where the ray meets the plane z = 0:
                    // the table, unobstructed (mark_table_pixels)
+  kShadow = 6,     // on the page and darker than the print, but other views see the same colour at the same
+                   // board point: the board in a shadow, unobstructed (mark_table_pixels)
 };
 cv::Mat board_verdicts(const cv::Mat& gray, const ExpectedBoard& expected, const PhotometricFit& fit,
                        const SilhouetteOptions& options);
@@ -167,7 +169,9 @@ cv::Mat silhouette_seeds(const cv::Mat& verdicts, const PixelRays& rays, const S
 // Off the page the board is silent, but the table it lies on is a plane too: a pixel whose ray
 // meets z = 0 at a point that at least `table_min_agreeing_views` of the `table_views` nearest
 // other views see in the same colour (within `table_colour_tolerance`) sees the table itself.
-// Such kOffPage pixels become kTable. `rays[i]` and `verdicts[i]` belong to `views[i]`.
+// Such kOffPage pixels become kTable. The same test on the page tells a shadow on plain paper from
+// an object: a kDarker pixel whose board point the other views see alike becomes kShadow.
+// `rays[i]` and `verdicts[i]` belong to `views[i]`.
 void mark_table_pixels(const std::vector<SilhouetteView>& views, const std::vector<PixelRays>& rays,
                        std::vector<cv::Mat>& verdicts, const SilhouetteOptions& options);
 
