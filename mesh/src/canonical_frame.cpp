@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "disc/tooth_circle.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/mesh/parametric/typology_registry.hpp"
 
@@ -182,92 +183,6 @@ Eigen::Vector3d canonical_sign(const Eigen::Vector3d& d) {
   return d[largest] < 0.0 ? Eigen::Vector3d(-d) : d;
 }
 
-// Kasa's algebraic circle fit, |p|^2 = 2 c.p + k (linear in c and k): centre and radius.
-std::optional<std::pair<Eigen::Vector2d, double>> circle_fit(const std::vector<Eigen::Vector2d>& points) {
-  if (points.size() < 3) return std::nullopt;
-  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  for (const auto& p : points) {
-    const Eigen::Vector3d row(2.0 * p.x(), 2.0 * p.y(), 1.0);
-    normal += row * row.transpose();
-    rhs += row * p.squaredNorm();
-  }
-  const Eigen::Vector3d solution = normal.ldlt().solve(rhs);
-  const double r2 = solution(2) + solution.head<2>().squaredNorm();
-  if (!solution.allFinite() || !(r2 > 0.0)) return std::nullopt;
-  return std::make_pair(Eigen::Vector2d(solution.head<2>()), std::sqrt(r2));
-}
-
-// The centre of a saw blade: a circle fitted to the outline's outermost points in the blade
-// plane, not the centroid, because the part of the blade in the slotted stand is missing from a
-// scan. Around the current centre, the farthest vertex of each angular sector is the outline;
-// sectors well inside the median radius (the chord the stand cut, a gullet's floor) are left
-// out, and the circle through the tooth tips among the rest gives the next centre. A band of the farthest points alone
-// (the earlier rule) is one arc opposite the cut, too short for a stable circle.
-Eigen::Vector3d tooth_circle_centre(const TriangleMesh& mesh, const Eigen::Vector3d& centroid, const Eigen::Vector3d& axis) {
-  const Eigen::Vector3d u = any_perpendicular(axis);
-  const Eigen::Vector3d w = axis.cross(u);
-  std::vector<Eigen::Vector2d> plane;
-  plane.reserve(mesh.vertices.size());
-  for (const auto& v : mesh.vertices) plane.emplace_back((v - centroid).dot(u), (v - centroid).dot(w));
-  constexpr int kSectors = 360;
-  constexpr int kTipWindow = 4;  // sectors either side; a tooth of a 24-tooth blade spans 15
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  for (int iteration = 0; iteration < 10; ++iteration) {
-    std::vector<int> farthest(kSectors, -1);
-    std::vector<double> radius(kSectors, 0.0);
-    for (std::size_t i = 0; i < plane.size(); ++i) {
-      const Eigen::Vector2d d = plane[i] - c;
-      const double r = d.norm();
-      int sector = static_cast<int>(std::floor((std::atan2(d.y(), d.x()) + M_PI) / (2.0 * M_PI) * kSectors));
-      sector = std::clamp(sector, 0, kSectors - 1);
-      if (r > radius[sector]) {
-        radius[sector] = r;
-        farthest[sector] = static_cast<int>(i);
-      }
-    }
-    std::vector<double> seen;
-    for (int k = 0; k < kSectors; ++k)
-      if (farthest[k] >= 0) seen.push_back(radius[k]);
-    if (seen.size() < 3) break;
-    std::nth_element(seen.begin(), seen.begin() + static_cast<long>(seen.size() / 2), seen.end());
-    const double median = seen[seen.size() / 2];
-    // Teeth are a few per cent of the radius high; the stand's chord is far more inside.
-    const double floor_radius = 0.94 * median;
-    std::vector<Eigen::Vector2d> tips;
-    for (int k = 0; k < kSectors; ++k) {
-      if (farthest[k] < 0 || radius[k] < floor_radius) continue;
-      // Only the tips: the farthest of the neighbouring sectors too, so the teeth's slopes, which
-      // the cut chord leaves unevenly round the rim, do not pull the centre.
-      bool tip = true;
-      for (int d = -kTipWindow; d <= kTipWindow && tip; ++d)
-        if (d != 0 && radius[(k + d + kSectors) % kSectors] > radius[k]) tip = false;
-      if (tip) tips.push_back(plane[static_cast<std::size_t>(farthest[k])]);
-    }
-    auto fit = circle_fit(tips);
-    if (!fit) break;
-    // Where the chord meets the rim the outline can peak a little inside the tooth circle: such
-    // "tips" sit inside the circle through the others, and are dropped before a second fit.
-    std::vector<double> residual;
-    for (const auto& p : tips) residual.push_back((p - fit->first).norm() - fit->second);
-    std::vector<double> spread;
-    for (double r : residual) spread.push_back(std::abs(r));
-    std::nth_element(spread.begin(), spread.begin() + static_cast<long>(spread.size() / 2), spread.end());
-    const double inside_limit = -std::max(3.0 * spread[spread.size() / 2], 1e-3 * fit->second);
-    std::vector<Eigen::Vector2d> kept;
-    for (std::size_t i = 0; i < tips.size(); ++i)
-      if (residual[i] >= inside_limit) kept.push_back(tips[i]);
-    if (kept.size() < tips.size()) {
-      if (auto refit = circle_fit(kept)) fit = refit;
-    }
-    const Eigen::Vector2d next = fit->first;
-    const bool converged = (next - c).norm() < 1e-6 * median;
-    c = next;
-    if (converged) break;
-  }
-  return centroid + c.x() * u + c.y() * w;
-}
-
 // Which way the teeth point about +axis: positive when counter-clockwise seen from +axis. The
 // steep rake face of each tooth faces forward, its gentle back faces backward; the signed square
 // of the tangential normal component weighs the steep faces more (the plain sum is zero).
@@ -330,7 +245,8 @@ CanonicalFrame bit_frame(const TriangleMesh& mesh, const VolumeMoments& m, const
 CanonicalFrame disc_frame(const TriangleMesh& mesh, const VolumeMoments& m, const Eigen::Matrix3d& axes,
                           const CanonicalFrameOptions& o) {
   Eigen::Vector3d z = axes.col(0);  // smallest spread: across the plate
-  const Eigen::Vector3d in_plane_centre = tooth_circle_centre(mesh, m.centroid, z);
+  const auto circle = fit_tooth_circle(mesh.vertices, m.centroid, z);
+  const Eigen::Vector3d in_plane_centre = circle ? circle->centre : m.centroid;
   // The mid-plane passes through the centroid: the plate is symmetric about it, stand or not.
   const Eigen::Vector3d centre = in_plane_centre - (in_plane_centre - m.centroid).dot(z) * z;
   const double radius = max_radius(mesh, centre, z);

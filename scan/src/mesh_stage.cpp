@@ -250,6 +250,15 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
                  r.plate->points_pressed, r.plate->thickness_mm, r.plate->points_dropped, r.plate->hull_thickness_mm,
                  tool.points.size());
   }
+  if (shape == mesh::ToolShape::disc) {
+    r.disc_clip = mesh::clip_to_tooth_circle(tool);
+    if (r.disc_clip) {
+      spdlog::info("dropped {} points beyond the blade's tip circle (radius {:.2f} mm from {} tips, limit {:.2f} mm)",
+                   r.disc_clip->points_dropped, r.disc_clip->tip_radius_mm, r.disc_clip->tips, r.disc_clip->limit_mm);
+    } else {
+      spdlog::warn("no tooth-tip circle found on the blade's points; its outline is kept as carved");
+    }
+  }
   const double carve_seconds = seconds_since(step);
 
   step = Clock::now();
@@ -343,6 +352,11 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
                                                   {"points_dropped", r.plate->points_dropped},
                                                   {"normal", {r.plate->normal.x(), r.plate->normal.y(), r.plate->normal.z()}}}
                                  : nlohmann::json(nullptr)},
+               {"disc_clip", r.disc_clip ? nlohmann::json{{"tip_radius_mm", r.disc_clip->tip_radius_mm},
+                                                          {"limit_mm", r.disc_clip->limit_mm},
+                                                          {"tips", r.disc_clip->tips},
+                                                          {"points_dropped", r.disc_clip->points_dropped}}
+                                         : nlohmann::json(nullptr)},
                {"seconds", {{"silhouettes", silhouette_seconds}, {"carving", carve_seconds}, {"wrap", wrap_seconds},
                             {"total", r.seconds}}}};
   write_file_atomic(o.workdir / "mesh.json", r.summary.dump(2) + "\n");

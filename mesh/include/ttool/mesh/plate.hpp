@@ -7,6 +7,7 @@
 // stays the silhouettes', the faces become the blade's. Method: docs/carving.md.
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 
 #include "ttool/mesh/isolate.hpp"
 
@@ -31,5 +32,22 @@ PlateFit fit_plate_midplane(const OccupancyGrid& region);
 // the carved region there (the lens reaches past the blade's rim off the plane). Throws
 // ttool::Error for a thickness that is not positive.
 PlateFit press_into_plate(IsolatedTool& tool, double thickness_mm);
+
+// A circular saw blade ends at the circle through its tooth tips. Above the stand the carving
+// cannot see past the stand's top face, and the roof trim extrudes the blade's section at the
+// roof's top down to the cut, which leaves the stand's square corners beside the blade there.
+struct DiscClip {
+  Eigen::Vector3d centre_mm = Eigen::Vector3d::Zero();  // the tip circle's centre, on the mid-plane
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double tip_radius_mm = 0.0;   // median radius of the tips
+  double limit_mm = 0.0;        // points farther from the axis than this were dropped
+  std::size_t tips = 0;
+  std::size_t points_dropped = 0;
+};
+// Drops the points farther from the blade's axis than the outermost tip the circle fit kept, plus
+// `min_margin_mm`. The circle is fitted to the points above
+// the roof zone (IsolatedTool::roof_trim_top_height_mm) only. nullopt, and nothing changed, when no tip
+// circle is found (fewer than 3 tips).
+std::optional<DiscClip> clip_to_tooth_circle(IsolatedTool& tool, double min_margin_mm = 0.25);
 
 }  // namespace ttool::mesh

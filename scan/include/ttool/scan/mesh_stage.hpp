@@ -53,6 +53,7 @@ struct MeshStageResult {
   mesh::CarveStats carve;
   mesh::IsolatedTool isolated;        // points cleared after use; the stand cut and profile stay
   std::optional<mesh::PlateFit> plate;  // with plate_thickness_mm
+  std::optional<mesh::DiscClip> disc_clip;  // circular saw blades
   mesh::WrapReport wrap;
   mesh::CanonicalFrame frame;
   std::optional<std::filesystem::path> report;  // WORKDIR/report.html
