@@ -30,7 +30,12 @@ cv::Mat without_specks(const cv::Mat& mask, double fraction) {
 
 cv::Mat grabcut_mask(const cv::Mat& bgr, const cv::Mat& seeds, const cv::Rect& roi, int iterations) {
   cv::Mat labels = seeds(roi).clone();
-  const cv::Mat image = bgr(roi);
+  // GrabCut weighs its smoothness by the image's mean neighbour difference, which pixel noise
+  // inflates: the boundary then follows the image's edges less and cuts the tool's tips and
+  // corners. A 3 x 3 median takes the noise and keeps the edges (on the bench's 4-spp renders it
+  // halved the masks' inward bias; a Gaussian of 1 px blurred the edges and did worse).
+  cv::Mat image;
+  cv::medianBlur(bgr(roi), image, 3);
   const bool has_fg = cv::countNonZero((labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD)) > 0;
   const bool has_bg = cv::countNonZero((labels == cv::GC_BGD) | (labels == cv::GC_PR_BGD)) > 0;
   cv::Mat out = cv::Mat::zeros(bgr.size(), CV_8UC1);
