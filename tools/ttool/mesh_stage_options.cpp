@@ -44,6 +44,11 @@ void add_mesh_stage_options(CLI::App* command, MeshStageCliOptions& o, bool requ
                       "carve exactly)")
       ->capture_default_str()
       ->check(CLI::Range(-1, 100));
+  command->add_option("--mask-grow", o.mask_grow_px,
+                      "Grow every segmented mask by this many pixels before carving (a missed tool pixel cuts the "
+                      "hull, an extra one rarely survives the other views)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 10));
   command->add_option("--triangles", o.triangles, "Triangle budget of the model (the tracker's)")->capture_default_str()->check(CLI::Range(500, 2000000));
   command->add_flag("--overwrite", o.overwrite, "Replace a tool of the same id in the library");
   command->add_flag("--no-report", o.no_report, "Do not write WORKDIR/report.html");
@@ -64,6 +69,7 @@ scan::MeshStageOptions to_mesh_stage_options(const MeshStageCliOptions& o) {
   s.wrap.max_triangles = o.triangles;
   s.wrap.alpha_mm = o.alpha_mm;
   s.hull.max_disagreeing_views = o.disagreeing_views;
+  s.silhouettes.dilate_px = o.mask_grow_px;
   s.overwrite = o.overwrite;
   s.write_report = !o.no_report;
   s.progress = !o.no_progress;
