@@ -276,7 +276,20 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
   frame_options.hidden_length_mm = o.hidden_length_mm;
   r.frame = mesh::canonical_frame(wrapped, frame_options);
   r.model = mesh::transformed_mesh(wrapped, r.frame.canonical_from_input);
-  const MeshQA qa = mesh::compute_mesh_qa(r.model);
+  MeshQA qa = mesh::compute_mesh_qa(r.model);
+  if (!qa.passes() && r.wrap.qa.qa.passes()) {
+    // The wrap is free of self-intersections in the coordinates it was built in, but rounding in
+    // the rotation into the canonical frame can make near-touching faces cross (seen on a 1.4 mm
+    // blade): wrap the points again in the canonical frame itself.
+    spdlog::warn("the model failed QA once rotated into its canonical frame ({}); wrapping it again in that frame",
+                 mesh::mesh_qa_problems(mesh::compute_mesh_qa_details(r.model)).front());
+    std::vector<Eigen::Vector3d> canonical_points;
+    canonical_points.reserve(tool.points.size());
+    for (const auto& p : tool.points) canonical_points.push_back(r.frame.canonical_from_input * p);
+    r.model = mesh::wrap_watertight(canonical_points, wrap_options, &r.wrap);
+    for (const auto& problem : r.wrap.problems) spdlog::warn("wrap: {}", problem);
+    qa = mesh::compute_mesh_qa(r.model);
+  }
   if (!qa.passes()) {
     throw Error(fmt::format("the scanned model of {} fails QA ({}); check the masks in {}/masks and scan again.",
                             o.tool_id, mesh::mesh_qa_problems(mesh::compute_mesh_qa_details(r.model)).front(),
