@@ -45,8 +45,7 @@ std::optional<ToothCircle> fit_tooth_circle(const std::vector<Eigen::Vector3d>& 
   constexpr int kSectors = 360;
   constexpr int kTipWindow = 4;  // sectors either side; a tooth of a 24-tooth blade spans 15
   Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  std::vector<Eigen::Vector2d> kept;
-  bool fitted = false;
+  std::vector<Eigen::Vector2d> kept;  // the last fit's tips; never empty once a fit was made
   for (int iteration = 0; iteration < 10; ++iteration) {
     std::vector<int> farthest(kSectors, -1);
     std::vector<double> radius(kSectors, 0.0);
@@ -89,13 +88,12 @@ std::optional<ToothCircle> fit_tooth_circle(const std::vector<Eigen::Vector3d>& 
     if (kept.size() < tips.size()) {
       if (auto refit = circle_fit(kept)) fit = refit;
     }
-    fitted = true;
     const Eigen::Vector2d next = fit->first;
     const bool converged = (next - c).norm() < 1e-6 * median;
     c = next;
     if (converged) break;
   }
-  if (!fitted || kept.empty()) return std::nullopt;
+  if (kept.empty()) return std::nullopt;
   std::vector<double> tip_radii;
   for (const auto& p : kept) tip_radii.push_back((p - c).norm());
   ToothCircle circle;
