@@ -11,41 +11,13 @@
 #include <cmath>
 
 #include "ttool/mesh/silhouette.hpp"
+#include "voxel_grid.hpp"
 
 namespace ttool::mesh {
 
-namespace {
-
-struct VoxelGrid {
-  Eigen::Vector3d origin;  // centre of voxel (0, 0, 0)
-  double size = 0.0;
-  int nx = 0, ny = 0, nz = 0;
-  Eigen::Vector3d centre(int i, int j, int k) const { return origin + size * Eigen::Vector3d(i, j, k); }
-};
-
-VoxelGrid grid_over(const Eigen::AlignedBox3d& box, double size) {
-  VoxelGrid grid;
-  grid.size = size;
-  const Eigen::Vector3d extent = box.sizes();
-  grid.nx = std::max(1, static_cast<int>(std::ceil(extent.x() / size)));
-  grid.ny = std::max(1, static_cast<int>(std::ceil(extent.y() / size)));
-  grid.nz = std::max(1, static_cast<int>(std::ceil(extent.z() / size)));
-  grid.origin = box.min() + 0.5 * Eigen::Vector3d::Constant(size);
-  return grid;
-}
-
-// Image radius (px) of a voxel's bounding sphere at depth z: the pinhole part; barrel distortion
-// only shrinks it, so this errs towards keeping voxels.
-double footprint_px(const Camera& camera, double size, double z) {
-  return std::max(camera.fx(), camera.fy()) * 0.5 * std::sqrt(3.0) * size / z;
-}
-
-}  // namespace
-
 std::vector<cv::Mat> object_bounds(const std::vector<ViewEvidence>& views, const CaptureVolume& volume,
                                    const SilhouetteOptions& options) {
-  std::vector<cv::Mat> bounds;
-  if (views.empty() || volume.box_mm.isEmpty()) return bounds;
+  if (views.empty() || volume.box_mm.isEmpty()) return {};
   const VoxelGrid grid = grid_over(volume.box_mm, std::max(options.prior_voxel_mm, 0.5));
   // Distance (px) from every board pixel to the nearest pixel that is not board: a voxel whose
   // footprint fits inside that distance is seen through to the print.
@@ -55,22 +27,18 @@ std::vector<cv::Mat> object_bounds(const std::vector<ViewEvidence>& views, const
     cv::distanceTransform((view.verdicts == kBoard) | (view.verdicts == kTable) | (view.verdicts == kShadow), distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
     clear.push_back(distance);
   }
-  const std::size_t layer = static_cast<std::size_t>(grid.nx) * grid.ny;
-  std::vector<std::uint8_t> kept(layer * grid.nz, 0);
+  const std::size_t layer = grid.layer();
+  std::vector<std::uint8_t> kept(grid.count(), 0);
   tbb::parallel_for(0, grid.nz, [&](int k) {
     for (int j = 0; j < grid.ny; ++j) {
       for (int i = 0; i < grid.nx; ++i) {
         const Eigen::Vector3d p = grid.centre(i, j, k);
         int vetoes = 0;
         for (std::size_t v = 0; v < views.size() && vetoes < options.prior_min_vetoes; ++v) {
-          const Eigen::Vector3d p_cam = views[v].camera_from_world * p;
-          if (p_cam.z() <= 0.0) continue;
-          const auto pixel = views[v].camera->project(p_cam);
-          if (!pixel) continue;
-          const int u = static_cast<int>(std::lround(pixel->x()));
-          const int w = static_cast<int>(std::lround(pixel->y()));
-          if (u < 0 || w < 0 || u >= clear[v].cols || w >= clear[v].rows) continue;
-          if (clear[v].at<float>(w, u) > footprint_px(*views[v].camera, grid.size, p_cam.z()) + 1.0) ++vetoes;
+          const auto pixel = pixel_in_view(views[v], p);
+          if (pixel && clear[v].at<float>(pixel->v, pixel->u) > footprint_px(*views[v].camera, grid.size, pixel->depth) + 1.0) {
+            ++vetoes;
+          }
         }
         if (vetoes < options.prior_min_vetoes) kept[static_cast<std::size_t>(k) * layer + static_cast<std::size_t>(j) * grid.nx + i] = 1;
       }
@@ -109,31 +77,7 @@ std::vector<cv::Mat> object_bounds(const std::vector<ViewEvidence>& views, const
   }
   kept.swap(grounded);
 
-  bounds.resize(views.size());
-  tbb::parallel_for(std::size_t{0}, views.size(), [&](std::size_t v) {
-    const Camera& camera = *views[v].camera;
-    cv::Mat bound = cv::Mat::zeros(camera.height(), camera.width(), CV_8UC1);
-    for (int k = 0; k < grid.nz; ++k) {
-      for (int j = 0; j < grid.ny; ++j) {
-        for (int i = 0; i < grid.nx; ++i) {
-          if (!kept[static_cast<std::size_t>(k) * layer + static_cast<std::size_t>(j) * grid.nx + i]) continue;
-          const Eigen::Vector3d p_cam = views[v].camera_from_world * grid.centre(i, j, k);
-          if (p_cam.z() <= 0.0) continue;
-          const auto pixel = camera.project(p_cam);
-          if (!pixel) continue;
-          const double radius = footprint_px(camera, grid.size, p_cam.z()) + options.prior_margin_px;
-          if (pixel->x() < -radius || pixel->y() < -radius || pixel->x() > camera.width() + radius ||
-              pixel->y() > camera.height() + radius) {
-            continue;
-          }
-          cv::circle(bound, cv::Point(static_cast<int>(std::lround(pixel->x())), static_cast<int>(std::lround(pixel->y()))),
-                     static_cast<int>(std::ceil(radius)), cv::Scalar(255), cv::FILLED);
-        }
-      }
-    }
-    bounds[v] = bound;
-  });
-  return bounds;
+  return project_voxels(grid, kept, views, options.prior_margin_px);
 }
 
 }  // namespace ttool::mesh
