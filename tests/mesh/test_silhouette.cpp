@@ -188,6 +188,53 @@ TEST(Silhouette, AShadowOnPlainPaperIsToldFromTheObjectByTheOtherViews) {
   EXPECT_LT(kept / shadow_pixels, 0.08);
 }
 
+// A table whose colour is within the table test's tolerance of all of the cylinder's (the
+// tolerance raised to 45 levels so that the whole shaded cylinder matches, as a steel face can
+// match a grey table): where a low view sees the cylinder beyond the page, the table test alone
+// calls it table, and only the views that see the same space against the print keep it
+// (object_support).
+double missed_beyond_the_page(int support_min_views, std::size_t& pixels) {
+  const cv::Vec3b table(130, 120, 140);
+  std::vector<mesh::SilhouetteView> views;
+  std::vector<cv::Mat> beyond_page;
+  mesh::BoardAppearance board;
+  for (int i = 0; i < 12; ++i) {
+    const auto camera = test::camera_looking_at_board(i % 2 ? 65.0 : 30.0, 30.0 * i, 300.0);
+    const auto scene = photograph(camera, 8.0, 70.0, 230.0, 30.0, table);
+    const auto bare = photograph(camera, 0.0, 0.0, 230.0, 30.0, table);
+    views.push_back({scene.photo, scene.camera, scene.camera_from_world});
+    // The cylinder's pixels in front of the table, not the page: where the bare photo shows the table.
+    cv::Mat on_table;
+    cv::inRange(bare.photo, cv::Scalar(table[0], table[1], table[2]), cv::Scalar(table[0], table[1], table[2]), on_table);
+    beyond_page.push_back(scene.truth & on_table);
+    board = scene.board;
+  }
+  mesh::SilhouetteOptions options;
+  options.table_colour_tolerance = 45.0;
+  options.support_min_views = support_min_views;
+  const auto silhouettes = mesh::segment_silhouettes(views, board, mesh::default_capture_volume(board), options);
+  double missed = 0.0;
+  pixels = 0;
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    missed += cv::countNonZero(beyond_page[i] & (silhouettes[i].mask == 0));
+    pixels += static_cast<std::size_t>(cv::countNonZero(beyond_page[i]));
+  }
+  return missed / static_cast<double>(std::max<std::size_t>(pixels, 1));
+}
+
+TEST(Silhouette, AToolOfTheTablesColourIsKeptBeyondThePageByTheViewsThatSeeItOnThePage) {
+  std::size_t pixels = 0;
+  const double without = missed_beyond_the_page(0, pixels);
+  const double with = missed_beyond_the_page(mesh::SilhouetteOptions{}.support_min_views, pixels);
+  std::cout << "cylinder pixels beyond the page missed: " << with << " with the page-seen support, " << without
+            << " without, of " << pixels << "\n";
+  ASSERT_GT(pixels, 2000u) << "the low views must see the cylinder against the table";
+  // Measured: 0.011 with, 0.96 without (0.20 with support_min_views 3: more space above the
+  // cylinder is supported by the high views alone, and GrabCut then takes table colours as object).
+  EXPECT_GT(without, 0.3) << "the table test alone must lose the cylinder, else this test proves nothing";
+  EXPECT_LT(with, 0.1);
+}
+
 TEST(Silhouette, WrongPhotoSizeIsRefused) {
   const auto scene = photograph(test::camera_looking_at_board(40.0, 10.0, 300.0), 0.0, 0.0);
   cv::Mat small;

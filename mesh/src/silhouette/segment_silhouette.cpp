@@ -130,10 +130,14 @@ std::vector<Silhouette> segment_silhouettes(const std::vector<SilhouetteView>& v
     rays.push_back(c.rays);
     verdicts.push_back(c.verdicts);
   }
-  mark_table_pixels(views, rays, verdicts, options);
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    evidence.push_back(ViewEvidence{&views[i].camera, views[i].camera_from_world, verdicts[i]});
+  }
+  const std::vector<cv::Mat> support = object_support(evidence, volume, options);
+  mark_table_pixels(views, rays, verdicts, options, support);
   for (std::size_t i = 0; i < views.size(); ++i) {
     cues[i].verdicts = verdicts[i];
-    evidence.push_back(ViewEvidence{&views[i].camera, views[i].camera_from_world, cues[i].verdicts});
+    evidence[i].verdicts = cues[i].verdicts;
   }
   const std::vector<cv::Mat> bounds = object_bounds(evidence, volume, options);
   std::vector<Silhouette> silhouettes;

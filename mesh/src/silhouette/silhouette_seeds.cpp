@@ -95,7 +95,7 @@ cv::Mat silhouette_seeds(const cv::Mat& verdicts, const PixelRays& rays, const S
   const cv::Mat object = verdicts == kObject;
   cv::Mat seeds(verdicts.size(), CV_8UC1, cv::Scalar(cv::GC_PR_BGD));
   if (!bound.empty()) seeds.setTo(cv::GC_PR_FGD, (verdicts == kOffPage) & bound);
-  seeds.setTo(cv::GC_PR_FGD, object | (verdicts == kDarker));
+  seeds.setTo(cv::GC_PR_FGD, object | (verdicts == kDarker) | (verdicts == kTableColoured));
   seeds.setTo(cv::GC_FGD, eroded(object, 1));
   seeds.setTo(cv::GC_BGD, eroded(verdicts == kBoard, window / 2 + 1));
   const cv::Mat plane_seen = (verdicts == kTable) | (verdicts == kShadow);
@@ -105,7 +105,7 @@ cv::Mat silhouette_seeds(const cv::Mat& verdicts, const PixelRays& rays, const S
     // Inside the bound, off the page, with no table pixel near: the table test found the ray
     // blocked, and the other views left the space there: the object itself.
     cv::Mat near_table;
-    cv::dilate(verdicts == kTable, near_table, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
+    cv::dilate((verdicts == kTable) | (verdicts == kTableColoured), near_table, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
     seeds.setTo(cv::GC_FGD, eroded((verdicts == kOffPage) & bound & (near_table == 0), 1));
     seeds.setTo(cv::GC_BGD, bound == 0);
   }

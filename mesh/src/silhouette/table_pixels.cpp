@@ -41,7 +41,8 @@ std::vector<std::size_t> nearest_views(const std::vector<SilhouetteView>& views,
 }  // namespace
 
 void mark_table_pixels(const std::vector<SilhouetteView>& views, const std::vector<PixelRays>& rays,
-                       std::vector<cv::Mat>& verdicts, const SilhouetteOptions& options) {
+                       std::vector<cv::Mat>& verdicts, const SilhouetteOptions& options,
+                       const std::vector<cv::Mat>& support) {
   if (views.size() < 2) return;
   std::vector<cv::Mat> blurred(views.size());
   tbb::parallel_for(std::size_t{0}, views.size(), [&](std::size_t i) {
@@ -58,12 +59,16 @@ void mark_table_pixels(const std::vector<SilhouetteView>& views, const std::vect
       const auto* inside = rays[a].in_volume.ptr<std::uint8_t>(v);
       const auto* colour = blurred[a].ptr<cv::Vec3f>(v);
       auto* verdict = out.ptr<std::uint8_t>(v);
+      const std::uint8_t* contested = support.empty() ? nullptr : support[a].ptr<std::uint8_t>(v);
       for (int u = 0; u < out.cols; ++u) {
         // Outside the volume's projection nothing can be object anyway.
         const bool off_page = verdict[u] == kOffPage;
         if ((!off_page && verdict[u] != kDarker) || !inside[u] || !std::isfinite(xy[u][0])) continue;
         const Eigen::Vector3d point(xy[u][0], xy[u][1], 0.0);
-        int agreeing = 0;
+        // Where the page-seen support says the ray may be blocked, only a closer match is table:
+        // a match within the plain tolerance leaves it to GrabCut (kTableColoured).
+        const bool disputed = off_page && contested && contested[u];
+        int agreeing = 0, closely = 0;
         for (const std::size_t b : others) {
           const Eigen::Vector3d p_cam = views[b].camera_from_world * point;
           if (p_cam.z() <= 0.0) continue;
@@ -76,9 +81,16 @@ void mark_table_pixels(const std::vector<SilhouetteView>& views, const std::vect
           }
           const cv::Vec3f difference = bilinear(blurred[b], q->x(), q->y()) - colour[u];
           const float largest = std::max({std::abs(difference[0]), std::abs(difference[1]), std::abs(difference[2])});
-          if (largest <= options.table_colour_tolerance && ++agreeing >= options.table_min_agreeing_views) break;
+          if (largest <= options.table_colour_tolerance) ++agreeing;
+          if (largest <= options.disputed_table_tolerance) ++closely;
+          if ((disputed ? closely : agreeing) >= options.table_min_agreeing_views) break;
         }
-        if (agreeing >= options.table_min_agreeing_views) verdict[u] = off_page ? kTable : kShadow;
+        if (agreeing < options.table_min_agreeing_views) continue;
+        if (!off_page) {
+          verdict[u] = kShadow;
+        } else {
+          verdict[u] = !disputed || closely >= options.table_min_agreeing_views ? kTable : kTableColoured;
+        }
       }
     }
     marked[a] = out;

@@ -62,12 +62,19 @@ struct SilhouetteOptions {
   int prior_min_vetoes = 2;
   // The projected bound is grown by this many pixels before it confines GrabCut.
   int prior_margin_px = 3;
+  // Page-seen support (object_support): voxels of this size (mm) that at least `support_min_views`
+  // views see breaking the print, and fewer than `prior_min_vetoes` see the print through, may hold
+  // the object; the table test does not call a pixel whose ray crosses one table. 0 turns it off.
+  double support_voxel_mm = 2.0;
+  int support_min_views = 5;
   // The table test (mark_table_pixels): how many nearby views look at each table point, how many
   // must agree, and the largest colour difference (8-bit levels, per channel, after a Gaussian
   // blur of `table_blur_px`) that still counts as the same colour.
   int table_views = 4;
   int table_min_agreeing_views = 2;
   double table_colour_tolerance = 10.0;
+  // The same test where the page-seen support disputes it: only a match within this is table.
+  double disputed_table_tolerance = 2.0;
   double table_blur_px = 1.5;
   // Connected parts smaller than this fraction of the largest part are dropped as specks.
   double min_component_fraction = 0.02;
@@ -156,6 +163,8 @@ enum BoardVerdict : std::uint8_t {
                    // the table, unobstructed (mark_table_pixels)
   kShadow = 6,     // on the page and darker than the print, but other views see the same colour at the same
                    // board point: the board in a shadow, unobstructed (mark_table_pixels)
+  kTableColoured = 7,  // off the page with the table's colour, but its ray crosses space that the views seeing it
+                       // on the page call object (object_support): probably object, GrabCut decides
 };
 cv::Mat board_verdicts(const cv::Mat& gray, const ExpectedBoard& expected, const PhotometricFit& fit,
                        const SilhouetteOptions& options);
@@ -172,8 +181,12 @@ cv::Mat silhouette_seeds(const cv::Mat& verdicts, const PixelRays& rays, const S
 // Such kOffPage pixels become kTable. The same test on the page tells a shadow on plain paper from
 // an object: a kDarker pixel whose board point the other views see alike becomes kShadow.
 // `rays[i]` and `verdicts[i]` belong to `views[i]`.
+// `support` (optional, one CV_8UC1 per view, from object_support): an off-page pixel it covers
+// is kTable only when its views also agree within `disputed_table_tolerance`; a looser match makes
+// it kTableColoured.
 void mark_table_pixels(const std::vector<SilhouetteView>& views, const std::vector<PixelRays>& rays,
-                       std::vector<cv::Mat>& verdicts, const SilhouetteOptions& options);
+                       std::vector<cv::Mat>& verdicts, const SilhouetteOptions& options,
+                       const std::vector<cv::Mat>& support = {});
 
 // The multi-view bound: per view, the pixels whose rays may meet the object (CV_8UC1, 255), from
 // each view's verdicts and rays (docs/silhouettes.md, "Multi-view bound").
@@ -184,5 +197,11 @@ struct ViewEvidence {
 };
 std::vector<cv::Mat> object_bounds(const std::vector<ViewEvidence>& views, const CaptureVolume& volume,
                                    const SilhouetteOptions& options);
+
+// Page-seen support: per view, the pixels whose rays cross a voxel that the views seeing it on the
+// page call object (CV_8UC1, 255; docs/silhouettes.md, step 5). Run on the board verdicts, before
+// the table test; empty when `support_min_views` is 0.
+std::vector<cv::Mat> object_support(const std::vector<ViewEvidence>& views, const CaptureVolume& volume,
+                                    const SilhouetteOptions& options);
 
 }  // namespace ttool::mesh
