@@ -8,7 +8,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <cmath>
 
 #include "ttool/mesh/silhouette.hpp"
 #include "voxel_grid.hpp"
@@ -40,7 +39,7 @@ std::vector<cv::Mat> object_bounds(const std::vector<ViewEvidence>& views, const
             ++vetoes;
           }
         }
-        if (vetoes < options.prior_min_vetoes) kept[static_cast<std::size_t>(k) * layer + static_cast<std::size_t>(j) * grid.nx + i] = 1;
+        if (vetoes < options.prior_min_vetoes) kept[grid.index(i, j, k)] = 1;
       }
     }
   });
@@ -66,7 +65,7 @@ std::vector<cv::Mat> object_bounds(const std::vector<ViewEvidence>& views, const
         for (int di = -1; di <= 1; ++di) {
           const int kk = k + dk, jj = j + dj, ii = i + di;
           if (kk < 0 || jj < 0 || ii < 0 || kk >= grid.nz || jj >= grid.ny || ii >= grid.nx) continue;
-          const std::size_t next = static_cast<std::size_t>(kk) * layer + static_cast<std::size_t>(jj) * grid.nx + ii;
+          const std::size_t next = grid.index(ii, jj, kk);
           if (kept[next] && !grounded[next]) {
             grounded[next] = 1;
             stack.push_back(next);
