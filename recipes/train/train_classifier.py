@@ -220,15 +220,18 @@ def load_pixels(samples, size):
 class BatchAugmentation:
     """The paper's augmentations, drawn per image but applied to a whole batch at once (per-image
     torchvision transforms cost ten times the network on this CPU): rotation +-12 deg with a
-    zoom of 1.0-1.12 and a shift of +-6 % (one affine resampling), horizontal flip, brightness,
+    zoom of 1.0-1.12 and a shift of +-3 % of the side (one affine resampling; both can be narrowed, since
+    with the camera fixed on the tool the head's image size and place are cues), horizontal flip, brightness,
     contrast and saturation +-25 %, and a hue shift of +-0.04 of the circle (a rotation about
     the grey axis in YIQ, the linear form of a hue shift). Only horizontal flips: the onboard
     camera always sees the tool head in the lower half of the frame, so a vertical flip would
     teach a view that never occurs. The renderer already randomises lighting, finish, timber,
     clutter, blur, noise and JPEG per image."""
 
-    def __init__(self, generator):
+    def __init__(self, generator, max_zoom=1.12, max_shift=0.06):
         self.g = generator
+        self.max_zoom = max_zoom
+        self.max_shift = max_shift
         rgb_to_yiq = torch.tensor([[0.299, 0.587, 0.114], [0.596, -0.274, -0.322], [0.211, -0.523, 0.312]])
         self.rgb_to_yiq = rgb_to_yiq
         self.yiq_to_rgb = torch.linalg.inv(rgb_to_yiq)
@@ -240,9 +243,9 @@ class BatchAugmentation:
         x = batch_uint8.float() / 255.0
         n = x.shape[0]
         angle = self.uniform(n, -12.0, 12.0) * (np.pi / 180.0)
-        zoom = self.uniform(n, 1.0, 1.12)
+        zoom = self.uniform(n, 1.0, self.max_zoom)
         flip = torch.where(torch.rand(n, generator=self.g) < 0.5, -1.0, 1.0)
-        shift = self.uniform(2 * n, -0.06, 0.06).view(n, 2)
+        shift = self.uniform(2 * n, -self.max_shift, self.max_shift).view(n, 2)
         cos, sin = torch.cos(angle) / zoom, torch.sin(angle) / zoom
         theta = torch.stack([torch.stack([cos * flip, -sin, shift[:, 0]], 1),
                              torch.stack([sin * flip, cos, shift[:, 1]], 1)], 1)
@@ -345,6 +348,10 @@ def train(args):
         raise UserError(f"--epochs {args.epochs} is below 1; give at least one epoch.")
     if not 32 <= args.size <= 512:
         raise UserError(f"--size {args.size} is outside 32..512; give the network input side in pixels, e.g. 96.")
+    if not 1.0 <= args.zoom <= 2.0:
+        raise UserError(f"--zoom {args.zoom} is outside 1..2; give the largest zoom of the augmentation, e.g. 1.12.")
+    if not 0.0 <= args.shift <= 0.5:
+        raise UserError(f"--shift {args.shift} is outside 0..0.5; give the largest shift as a fraction of the half side, e.g. 0.06.")
     seed_everything(args.seed)
     torch.set_num_threads(args.threads)
     root = find_classify_root(args.data)
@@ -368,7 +375,7 @@ def train(args):
     opt = torch.optim.AdamW(net.parameters(), lr=args.lr, weight_decay=5e-4)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=args.lr, epochs=args.epochs, steps_per_epoch=steps_per_epoch)
     generator = torch.Generator().manual_seed(args.seed)
-    augment = BatchAugmentation(torch.Generator().manual_seed(args.seed + 1))
+    augment = BatchAugmentation(torch.Generator().manual_seed(args.seed + 1), args.zoom, args.shift)
     log_lines = []
     best = None
     for epoch in range(1, args.epochs + 1):
@@ -430,7 +437,7 @@ def train(args):
     report = {"evaluated_on": eval_name, "images": int(confusion.sum()), "top1": final["top1"], "top3": final["top3"],
               "best_epoch": best[1] if best else args.epochs, "training_seconds": round(training_seconds, 1),
               "train_images": len(train_samples), "val_images": len(val_samples), "parameters": params,
-              "seed": args.seed, "transfer_tensors": list(transfer) if transfer else None,
+              "seed": args.seed, "augmentation": {"zoom": args.zoom, "shift": args.shift}, "transfer_tensors": list(transfer) if transfer else None,
               "per_class": per_class, "confusion": confusion.tolist(), "classes": classes}
     write_text_atomic(os.path.join(args.out, "per_class_accuracy.json"), json.dumps(report, indent=2) + "\n")
     write_confusion_png(os.path.join(args.out, "confusion.png"), confusion, classes,
@@ -478,6 +485,8 @@ def main(argv):
     t.add_argument("--width", type=int, default=16, help="small_resnet's first-stage channels")
     t.add_argument("--batch", type=int, default=64)
     t.add_argument("--lr", type=float, default=3e-3)
+    t.add_argument("--zoom", type=float, default=1.12, help="largest zoom of the augmentation (1: none)")
+    t.add_argument("--shift", type=float, default=0.06, help="largest shift of the augmentation, fraction of the half side")
     t.add_argument("--threads", type=int, default=2)
     p = sub.add_parser("predict", help="probabilities of images from a trained model's PyTorch weights")
     p.add_argument("--model", required=True)

@@ -39,6 +39,8 @@ struct TrainOptions {
   int width = 16;
   std::string weights;
   std::string arch = "small_resnet";
+  double zoom = 1.12;   // the augmentation's largest zoom
+  double shift = 0.06;  // ... and largest shift, a fraction of the half side
 };
 
 bool is_image(const fs::path& p) {
@@ -83,6 +85,13 @@ std::string python_interpreter() {
   return "/usr/bin/python3";
 }
 
+// Text that reads back as the same double, so the script gets exactly what was given.
+std::string fmt_number(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  return buffer;
+}
+
 int run_and_wait(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -104,6 +113,10 @@ int run_train(const TrainOptions& o) {
     throw Error("--size " + std::to_string(o.size) + " is outside 32..512; give the network input side in pixels, e.g. 96.");
   if (o.width < 4 || o.width > 256)
     throw Error("--width " + std::to_string(o.width) + " is outside 4..256; give small_resnet's first-stage channels, e.g. 16.");
+  if (o.zoom < 1.0 || o.zoom > 2.0)
+    throw Error("--zoom " + std::to_string(o.zoom) + " is outside 1..2; give the augmentation's largest zoom, e.g. 1.12 (1: none).");
+  if (o.shift < 0.0 || o.shift > 0.5)
+    throw Error("--shift " + std::to_string(o.shift) + " is outside 0..0.5; give the augmentation's largest shift, e.g. 0.06.");
   if (!o.weights.empty() && !fs::is_regular_file(o.weights))
     throw Error("--weights " + o.weights + " does not exist; give a PyTorch state_dict file (.pth) for --arch.");
   const fs::path script = training_script();
@@ -114,7 +127,8 @@ int run_train(const TrainOptions& o) {
   std::vector<std::string> args = {python_interpreter(), script.string(), "train", "--data", o.data, "--library",
                                    o.library, "--out", o.out, "--epochs", std::to_string(o.epochs), "--size",
                                    std::to_string(o.size), "--seed", std::to_string(o.seed), "--threads",
-                                   std::to_string(o.threads), "--arch", o.arch, "--width", std::to_string(o.width)};
+                                   std::to_string(o.threads), "--arch", o.arch, "--width", std::to_string(o.width),
+                                   "--zoom", fmt_number(o.zoom), "--shift", fmt_number(o.shift)};
   if (!o.weights.empty()) args.insert(args.end(), {"--weights", o.weights});
   std::fflush(stdout);
   const int code = run_and_wait(args);
@@ -149,6 +163,10 @@ void register_train(CLI::App& app) {
   cmd->add_option("--threads", options->threads, "CPU threads for PyTorch")->capture_default_str();
   cmd->add_option("--arch", options->arch, "small_resnet (default, sized for the CPU), resnet18, efficientnet_v2_s")->capture_default_str();
   cmd->add_option("--width", options->width, "small_resnet's first-stage channels (the network's size)")->capture_default_str();
+  cmd->add_option("--zoom", options->zoom, "Largest zoom of the augmentation (1: none; the mount fixes the head's image size)")
+      ->capture_default_str();
+  cmd->add_option("--shift", options->shift, "Largest shift of the augmentation, a fraction of the half side (0: none)")
+      ->capture_default_str();
   cmd->add_option("--weights", options->weights, "PyTorch state_dict for transfer learning (e.g. ImageNet weights of --arch)");
   on_run(cmd, [options] { return run_train(*options); });
 }
