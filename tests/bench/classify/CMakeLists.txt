@@ -6,6 +6,6 @@ add_executable(ttool_classify_bench classify_bench.cpp ${CMAKE_SOURCE_DIR}/tests
   ${CMAKE_SOURCE_DIR}/tests/bench/common/tracker_setting.cpp)
 target_include_directories(ttool_classify_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/bench/common)
 target_link_libraries(ttool_classify_bench PRIVATE ttool::track ttool::core CLI11::CLI11 nlohmann_json::nlohmann_json
-  opencv_imgcodecs opencv_imgproc)
+  opencv_imgcodecs opencv_imgproc yaml-cpp)
 target_compile_definitions(ttool_classify_bench PRIVATE
   TTOOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}" TTOOL_BENCH_CACHE="${CMAKE_BINARY_DIR}/bench-cache/classify" TTOOL_EXE="$<TARGET_FILE:ttool>")

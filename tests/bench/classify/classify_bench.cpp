@@ -18,6 +18,7 @@
 #include <set>
 #include <string>
 #include <vector>
+#include <yaml-cpp/yaml.h>
 
 #include "bench_machine.hpp"
 #include "tracker_setting.hpp"
@@ -40,7 +41,9 @@ struct Options {
   int eval_count = 1100;
   int epochs = 15;
   int size = 96;
+  int render_side = 96;  // the training and evaluation renders' side; the recipes' own is 96
   int width = 16;  // small_resnet's first-stage channels
+  std::string zoom = "1.12", shift = "0.06";  // the training augmentation's largest zoom and shift
   int threads = 2;
   int refine_frames = 0;  // 0: every multi-size evaluation image
   int size_count = 200;   // full-frame renders of the multi-size tools (size_set.yaml)
@@ -74,6 +77,25 @@ void split_hdri(const fs::path& real, const fs::path& cache) {
   setenv("TTOOL_CLS_HDRI_TRAIN", (cache / "hdri_train").c_str(), 1);
   setenv("TTOOL_CLS_HDRI_EVAL", (cache / "hdri_eval").c_str(), 1);
   setenv("TTOOL_REAL_DATA", real.c_str(), 1);
+}
+
+// The recipe at another image side, written into the cache. A larger network input needs
+// larger renders: upscaled 96 px renders hold no more of the chain bar's head than before.
+fs::path recipe_at_side(const fs::path& recipe, int side, const fs::path& cache) {
+  if (side == 96) return recipe;
+  YAML::Node node = YAML::LoadFile(recipe.string());
+  node["output"]["size"] = std::vector<int>{side, side};
+  YAML::Emitter out;
+  out << node;
+  const fs::path copy = cache / (recipe.stem().string() + "_s" + std::to_string(side) + ".yaml");
+  write_file_atomic(copy, std::string("# ") + recipe.string() + " at " + std::to_string(side) + "x" + std::to_string(side) +
+                              ", written by ttool_classify_bench --render-side\n" + out.c_str() + "\n");
+  return copy;
+}
+
+// The cache folder of a rendered set: the 96 px sets keep their old names.
+fs::path set_folder(const fs::path& cache, const std::string& set, int side) {
+  return cache / (side == 96 ? set : set + "_s" + std::to_string(side));
 }
 
 struct Sample {
@@ -194,20 +216,25 @@ int run_benchmark(const Options& o) {
 
   // 1. Render (resumable).
   const auto t_render = std::chrono::steady_clock::now();
-  run(exe + " render --recipe " + bench_dir + "train_set.yaml --library " + o.library + " --out " + (cache / "train").string() +
-      " --count " + std::to_string(o.train_count) + " --threads " + std::to_string(o.threads) + " --resume");
-  run(exe + " render --recipe " + bench_dir + "eval_set.yaml --library " + o.library + " --out " + (cache / "eval").string() +
-      " --count " + std::to_string(o.eval_count) + " --threads " + std::to_string(o.threads) + " --resume");
+  const fs::path train_set = set_folder(cache, "train", o.render_side), eval_set = set_folder(cache, "eval", o.render_side);
+  run(exe + " render --recipe " + recipe_at_side(bench_dir + "train_set.yaml", o.render_side, cache).string() + " --library " +
+      o.library + " --out " + train_set.string() + " --count " + std::to_string(o.train_count) + " --threads " +
+      std::to_string(o.threads) + " --resume");
+  run(exe + " render --recipe " + recipe_at_side(bench_dir + "eval_set.yaml", o.render_side, cache).string() + " --library " +
+      o.library + " --out " + eval_set.string() + " --count " + std::to_string(o.eval_count) + " --threads " +
+      std::to_string(o.threads) + " --resume");
   std::printf("render (this run, cached frames skipped): %.0f s\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count());
 
   // 2. Train (kept when the model of this count and epoch number exists).
   const fs::path model = cache / ("model_" + std::to_string(o.train_count) + "_e" + std::to_string(o.epochs) + "_s" +
-                                  std::to_string(o.size) + (o.width == 16 ? "" : "_w" + std::to_string(o.width)));
+                                  std::to_string(o.size) + (o.width == 16 ? "" : "_w" + std::to_string(o.width)) +
+                                  (o.render_side == 96 ? "" : "_r" + std::to_string(o.render_side)) +
+                                  (o.zoom == "1.12" && o.shift == "0.06" ? "" : "_z" + o.zoom + "_t" + o.shift));
   if (!fs::is_regular_file(model / "model.onnx"))
-    run(exe + " train --data " + (cache / "train").string() + " --library " + o.library + " --out " + model.string() +
+    run(exe + " train --data " + train_set.string() + " --library " + o.library + " --out " + model.string() +
         " --epochs " + std::to_string(o.epochs) + " --size " + std::to_string(o.size) + " --width " + std::to_string(o.width) +
-        " --threads " + std::to_string(o.threads));
+        " --zoom " + o.zoom + " --shift " + o.shift + " --threads " + std::to_string(o.threads));
   const nlohmann::json report = nlohmann::json::parse(read_file(model / "per_class_accuracy.json"));
   std::printf("training: %d images (%d validation, split by scene), %d epochs, %.0f s; validation top-1 %.2f%%\n",
               report["train_images"].get<int>(), report["val_images"].get<int>(), o.epochs,
@@ -217,8 +244,8 @@ int run_benchmark(const Options& o) {
   cv::setNumThreads(1);
   const track::ToolClassifier classifier = track::ToolClassifier::load(model);
   const ToolLibrary library = ToolLibrary::open(o.library);
-  const std::vector<Sample> samples = eval_samples(cache / "eval");
-  if (samples.empty()) throw Error((cache / "eval").string() + " has no classify/ images; render the evaluation set again.");
+  const std::vector<Sample> samples = eval_samples(eval_set);
+  if (samples.empty()) throw Error(eval_set.string() + " has no classify/ images; render the evaluation set again.");
   std::map<std::string, std::map<std::string, int>> confusion;
   std::vector<std::vector<track::RankedTool>> rankings;
   int top1 = 0, top3 = 0;
@@ -247,11 +274,12 @@ int run_benchmark(const Options& o) {
   for (const std::string& id : multi)
     if (!fs::exists(library.tool_dir(id) / "tracker_model.bin"))
       run(exe + " library prepare-tracker " + id + " --library " + o.library);
-  // (a) The 96x96 evaluation images. The tracker runs on the image upscaled to 384x384 (the
+  // (a) The evaluation images (96x96 unless --render-side). The tracker runs on the image upscaled to 384x384 (the
   // paper's classifier input) through the matching camera: its segment lengths are in pixels and
   // were tuned for frames of that scale.
   if (o.fit_sets != "full")
-    print_size_tally("the 96x96 evaluation set, upscaled to 384x384 for the fit",
+    print_size_tally("the " + std::to_string(o.render_side) + "x" + std::to_string(o.render_side) +
+                         " evaluation set, upscaled to 384x384 for the fit",
                      tally_sizes(samples, rankings, library, multi, classifier_camera(real, 384), 384, o.refine_frames, o.fit, nullptr));
   // (b) Full 1280x720 frames of the multi-size tools, as `ttool track --classifier` sees them:
   // the classifier crops the centre square itself, the fit runs on the whole frame.
@@ -289,7 +317,12 @@ int main(int argc, char** argv) {
   app.add_option("--eval-count", o.eval_count, "Evaluation renders")->capture_default_str();
   app.add_option("--epochs", o.epochs, "Training epochs")->capture_default_str();
   app.add_option("--size", o.size, "Network input side, px")->capture_default_str();
+  app.add_option("--render-side", o.render_side, "Side of the training and evaluation renders, px (other than 96: own cache folders)")
+      ->capture_default_str()
+      ->check(CLI::Range(16, 1024));
   app.add_option("--width", o.width, "small_resnet's first-stage channels (16: 0.31 M parameters, 32: 1.2 M)")->capture_default_str();
+  app.add_option("--zoom", o.zoom, "Training augmentation's largest zoom (ttool train --zoom)")->capture_default_str();
+  app.add_option("--shift", o.shift, "Training augmentation's largest shift (ttool train --shift)")->capture_default_str();
   app.add_option("--threads", o.threads, "Render and training threads")->capture_default_str();
   app.add_option("--size-count", o.size_count, "Full 1280x720 renders of the multi-size tools for the size fit (0: none)")->capture_default_str();
   app.add_option("--refine-frames", o.refine_frames, "Refine at most this many evaluation images (0: all)")->capture_default_str();
