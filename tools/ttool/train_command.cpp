@@ -85,10 +85,12 @@ std::string python_interpreter() {
   return "/usr/bin/python3";
 }
 
-// Text that reads back as the same double, so the script gets exactly what was given.
+// The shortest of 15 or 17 digits that reads back as the same double: the script gets exactly
+// what was given, and a message shows 0.1 as 0.1.
 std::string fmt_number(double x) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  std::snprintf(buffer, sizeof buffer, "%.15g", x);
+  if (std::strtod(buffer, nullptr) != x) std::snprintf(buffer, sizeof buffer, "%.17g", x);
   return buffer;
 }
 
@@ -114,9 +116,9 @@ int run_train(const TrainOptions& o) {
   if (o.width < 4 || o.width > 256)
     throw Error("--width " + std::to_string(o.width) + " is outside 4..256; give small_resnet's first-stage channels, e.g. 16.");
   if (o.zoom < 1.0 || o.zoom > 2.0)
-    throw Error("--zoom " + std::to_string(o.zoom) + " is outside 1..2; give the augmentation's largest zoom, e.g. 1.12 (1: none).");
+    throw Error("--zoom " + fmt_number(o.zoom) + " is outside 1..2; give the augmentation's largest zoom, e.g. 1.12 (1: none).");
   if (o.shift < 0.0 || o.shift > 0.5)
-    throw Error("--shift " + std::to_string(o.shift) + " is outside 0..0.5; give the augmentation's largest shift, e.g. 0.06.");
+    throw Error("--shift " + fmt_number(o.shift) + " is outside 0..0.5; give the augmentation's largest shift, e.g. 0.06.");
   if (!o.weights.empty() && !fs::is_regular_file(o.weights))
     throw Error("--weights " + o.weights + " does not exist; give a PyTorch state_dict file (.pth) for --arch.");
   const fs::path script = training_script();
