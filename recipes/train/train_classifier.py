@@ -219,16 +219,16 @@ def load_pixels(samples, size):
 
 class BatchAugmentation:
     """The paper's augmentations, drawn per image but applied to a whole batch at once (per-image
-    torchvision transforms cost ten times the network on this CPU): rotation +-12 deg with a
-    zoom of 1.0-1.12 and a shift of +-3 % of the side (one affine resampling; both can be narrowed, since
-    with the camera fixed on the tool the head's image size and place are cues), horizontal flip, brightness,
+    torchvision transforms cost ten times the network on this CPU): rotation +-12 deg (one affine
+    resampling, which can also zoom and shift, off by default: with the camera fixed on the tool
+    the head's image size and place tell sizes apart), horizontal flip, brightness,
     contrast and saturation +-25 %, and a hue shift of +-0.04 of the circle (a rotation about
     the grey axis in YIQ, the linear form of a hue shift). Only horizontal flips: the onboard
     camera always sees the tool head in the lower half of the frame, so a vertical flip would
     teach a view that never occurs. The renderer already randomises lighting, finish, timber,
     clutter, blur, noise and JPEG per image."""
 
-    def __init__(self, generator, max_zoom=1.12, max_shift=0.06):
+    def __init__(self, generator, max_zoom=1.0, max_shift=0.0):
         self.g = generator
         self.max_zoom = max_zoom
         self.max_shift = max_shift
@@ -349,9 +349,9 @@ def train(args):
     if not 32 <= args.size <= 512:
         raise UserError(f"--size {args.size} is outside 32..512; give the network input side in pixels, e.g. 96.")
     if not 1.0 <= args.zoom <= 2.0:
-        raise UserError(f"--zoom {args.zoom} is outside 1..2; give the largest zoom of the augmentation, e.g. 1.12.")
+        raise UserError(f"--zoom {args.zoom} is outside 1..2; give the largest zoom of the augmentation, e.g. 1.1 (1: none).")
     if not 0.0 <= args.shift <= 0.5:
-        raise UserError(f"--shift {args.shift} is outside 0..0.5; give the largest shift as a fraction of the half side, e.g. 0.06.")
+        raise UserError(f"--shift {args.shift} is outside 0..0.5; give the largest shift as a fraction of the half side, e.g. 0.06 (0: none).")
     seed_everything(args.seed)
     torch.set_num_threads(args.threads)
     root = find_classify_root(args.data)
@@ -485,8 +485,8 @@ def main(argv):
     t.add_argument("--width", type=int, default=16, help="small_resnet's first-stage channels")
     t.add_argument("--batch", type=int, default=64)
     t.add_argument("--lr", type=float, default=3e-3)
-    t.add_argument("--zoom", type=float, default=1.12, help="largest zoom of the augmentation (1: none)")
-    t.add_argument("--shift", type=float, default=0.06, help="largest shift of the augmentation, fraction of the half side")
+    t.add_argument("--zoom", type=float, default=1.0, help="largest zoom of the augmentation (1: none)")
+    t.add_argument("--shift", type=float, default=0.0, help="largest shift of the augmentation, fraction of the half side")
     t.add_argument("--threads", type=int, default=2)
     p = sub.add_parser("predict", help="probabilities of images from a trained model's PyTorch weights")
     p.add_argument("--model", required=True)

@@ -39,8 +39,8 @@ struct TrainOptions {
   int width = 16;
   std::string weights;
   std::string arch = "small_resnet";
-  double zoom = 1.12;   // the augmentation's largest zoom
-  double shift = 0.06;  // ... and largest shift, a fraction of the half side
+  double zoom = 1.0;   // the augmentation's largest zoom (none: the mount fixes the head's image size)
+  double shift = 0.0;  // ... and largest shift, a fraction of the half side (none: and its place)
 };
 
 bool is_image(const fs::path& p) {
@@ -116,9 +116,9 @@ int run_train(const TrainOptions& o) {
   if (o.width < 4 || o.width > 256)
     throw Error("--width " + std::to_string(o.width) + " is outside 4..256; give small_resnet's first-stage channels, e.g. 16.");
   if (o.zoom < 1.0 || o.zoom > 2.0)
-    throw Error("--zoom " + fmt_number(o.zoom) + " is outside 1..2; give the augmentation's largest zoom, e.g. 1.12 (1: none).");
+    throw Error("--zoom " + fmt_number(o.zoom) + " is outside 1..2; give the augmentation's largest zoom, e.g. 1.1 (1: none).");
   if (o.shift < 0.0 || o.shift > 0.5)
-    throw Error("--shift " + fmt_number(o.shift) + " is outside 0..0.5; give the augmentation's largest shift, e.g. 0.06.");
+    throw Error("--shift " + fmt_number(o.shift) + " is outside 0..0.5; give the augmentation's largest shift, e.g. 0.06 (0: none).");
   if (!o.weights.empty() && !fs::is_regular_file(o.weights))
     throw Error("--weights " + o.weights + " does not exist; give a PyTorch state_dict file (.pth) for --arch.");
   const fs::path script = training_script();

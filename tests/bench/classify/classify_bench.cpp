@@ -43,7 +43,7 @@ struct Options {
   int size = 96;
   int render_side = 96;  // the training and evaluation renders' side; the recipes' own is 96
   int width = 16;  // small_resnet's first-stage channels
-  std::string zoom = "1.12", shift = "0.06";  // the training augmentation's largest zoom and shift
+  std::string zoom = "1", shift = "0";  // the training augmentation's largest zoom and shift
   int threads = 2;
   int refine_frames = 0;  // 0: every multi-size evaluation image
   int size_count = 200;   // full-frame renders of the multi-size tools (size_set.yaml)
@@ -230,7 +230,7 @@ int run_benchmark(const Options& o) {
   const fs::path model = cache / ("model_" + std::to_string(o.train_count) + "_e" + std::to_string(o.epochs) + "_s" +
                                   std::to_string(o.size) + (o.width == 16 ? "" : "_w" + std::to_string(o.width)) +
                                   (o.render_side == 96 ? "" : "_r" + std::to_string(o.render_side)) +
-                                  (o.zoom == "1.12" && o.shift == "0.06" ? "" : "_z" + o.zoom + "_t" + o.shift));
+                                  "_z" + o.zoom + "_t" + o.shift);
   if (!fs::is_regular_file(model / "model.onnx"))
     run(exe + " train --data " + train_set.string() + " --library " + o.library + " --out " + model.string() +
         " --epochs " + std::to_string(o.epochs) + " --size " + std::to_string(o.size) + " --width " + std::to_string(o.width) +
