@@ -43,6 +43,7 @@ struct Options {
   int size = 96;
   int render_side = 96;  // the training and evaluation renders' side; the recipes' own is 96
   int width = 16;  // small_resnet's first-stage channels
+  std::string arch = "small_resnet";
   std::string zoom = "1", shift = "0";  // the training augmentation's largest zoom and shift
   int threads = 2;
   int refine_frames = 0;  // 0: every multi-size evaluation image
@@ -230,11 +231,12 @@ int run_benchmark(const Options& o) {
   const fs::path model = cache / ("model_" + std::to_string(o.train_count) + "_e" + std::to_string(o.epochs) + "_s" +
                                   std::to_string(o.size) + (o.width == 16 ? "" : "_w" + std::to_string(o.width)) +
                                   (o.render_side == 96 ? "" : "_r" + std::to_string(o.render_side)) +
-                                  "_z" + o.zoom + "_t" + o.shift);
+                                  "_z" + o.zoom + "_t" + o.shift +
+                                  (o.arch == "small_resnet" ? "" : "_" + o.arch));
   if (!fs::is_regular_file(model / "model.onnx"))
     run(exe + " train --data " + train_set.string() + " --library " + o.library + " --out " + model.string() +
         " --epochs " + std::to_string(o.epochs) + " --size " + std::to_string(o.size) + " --width " + std::to_string(o.width) +
-        " --zoom " + o.zoom + " --shift " + o.shift + " --threads " + std::to_string(o.threads));
+        " --zoom " + o.zoom + " --shift " + o.shift + " --arch " + o.arch + " --threads " + std::to_string(o.threads));
   const nlohmann::json report = nlohmann::json::parse(read_file(model / "per_class_accuracy.json"));
   std::printf("training: %d images (%d validation, split by scene), %d epochs, %.0f s; validation top-1 %.2f%%\n",
               report["train_images"].get<int>(), report["val_images"].get<int>(), o.epochs,
@@ -321,6 +323,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(16, 1024));
   app.add_option("--width", o.width, "small_resnet's first-stage channels (16: 0.31 M parameters, 32: 1.2 M)")->capture_default_str();
+  app.add_option("--arch", o.arch, "Network (ttool train --arch)")->capture_default_str();
   app.add_option("--zoom", o.zoom, "Training augmentation's largest zoom (ttool train --zoom)")->capture_default_str();
   app.add_option("--shift", o.shift, "Training augmentation's largest shift (ttool train --shift)")->capture_default_str();
   app.add_option("--threads", o.threads, "Render and training threads")->capture_default_str();
