@@ -81,6 +81,9 @@ TEST(TrainCli, RefusesAnEmptyClassFolderOneClassAndToolsNotInTheLibrary) {
   r = run_command(ttool_cmd("train --data " + (dir / "set").string() + common + " --shift -0.1"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("--shift -0.1 is outside 0..0.5"), std::string::npos) << r.output;
+  r = run_command(ttool_cmd("train --data " + (dir / "set").string() + common + " --zoom nan"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("is outside 1..2"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "model/model.onnx"));
 
   // Each refusal is a single line.

@@ -115,9 +115,9 @@ int run_train(const TrainOptions& o) {
     throw Error("--size " + std::to_string(o.size) + " is outside 32..512; give the network input side in pixels, e.g. 96.");
   if (o.width < 4 || o.width > 256)
     throw Error("--width " + std::to_string(o.width) + " is outside 4..256; give small_resnet's first-stage channels, e.g. 16.");
-  if (o.zoom < 1.0 || o.zoom > 2.0)
+  if (!(o.zoom >= 1.0 && o.zoom <= 2.0))  // written so that NaN is refused too
     throw Error("--zoom " + fmt_number(o.zoom) + " is outside 1..2; give the augmentation's largest zoom, e.g. 1.1 (1: none).");
-  if (o.shift < 0.0 || o.shift > 0.5)
+  if (!(o.shift >= 0.0 && o.shift <= 0.5))
     throw Error("--shift " + fmt_number(o.shift) + " is outside 0..0.5; give the augmentation's largest shift, e.g. 0.06 (0: none).");
   if (!o.weights.empty() && !fs::is_regular_file(o.weights))
     throw Error("--weights " + o.weights + " does not exist; give a PyTorch state_dict file (.pth) for --arch.");

@@ -84,10 +84,14 @@ void split_hdri(const fs::path& real, const fs::path& cache) {
 // larger renders: upscaled 96 px renders hold no more of the chain bar's head than before.
 fs::path recipe_at_side(const fs::path& recipe, int side, const fs::path& cache) {
   if (side == 96) return recipe;
-  YAML::Node node = YAML::LoadFile(recipe.string());
-  node["output"]["size"] = std::vector<int>{side, side};
   YAML::Emitter out;
-  out << node;
+  try {
+    YAML::Node node = YAML::LoadFile(recipe.string());
+    node["output"]["size"] = std::vector<int>{side, side};
+    out << node;
+  } catch (const YAML::Exception& e) {
+    throw Error(recipe.string() + " cannot be read as YAML (" + e.what() + "); restore it from the ttool sources.");
+  }
   const fs::path copy = cache / (recipe.stem().string() + "_s" + std::to_string(side) + ".yaml");
   write_file_atomic(copy, std::string("# ") + recipe.string() + " at " + std::to_string(side) + "x" + std::to_string(side) +
                               ", written by ttool_classify_bench --render-side\n" + out.c_str() + "\n");
