@@ -175,3 +175,30 @@ TEST(Isolate, RejectsANegativeStandHeightAndOneAboveTheTool) {
     EXPECT_NE(std::string(e.what()).find("--stand-height"), std::string::npos);
   }
 }
+
+// A wide, low crate on the table outweighs the bit and its stand, as the clutter of a real
+// workshop can (the 640x480 clutter scan of tests/tools met it); the roof its silhouettes cannot
+// carve rises to about 50 mm. With the stand's height given, the part kept is the one that
+// reaches highest: the bit.
+TEST(Isolate, AGivenStandHeightKeepsTheToolOverALargerLowCrate) {
+  const StandScene& scene = stand_scene();
+  const tt::ConvexSolid crate = tt::box_solid(Eigen::Vector3d(30, -60, -32), Eigen::Vector3d(60, 60, 0));
+  const tmesh::CarvedHull hull = scene.carve({scene.bit, scene.stand, crate});
+  tmesh::IsolationOptions given;
+  given.stand_height_mm = kStandTop;
+  const tmesh::IsolatedTool tool = tmesh::isolate_tool_head(hull, given);
+  double top = 0.0;
+  std::size_t on_crate = 0;
+  for (const auto& p : tool.points) {
+    top = std::max(top, height(p));
+    if (p.x() > 25.0) ++on_crate;
+  }
+  std::size_t crate_points = 0;
+  for (const auto& p : hull.points) crate_points += p.x() > 25.0 ? 1 : 0;
+  std::printf("[ isolate  ] crate beside the stand: %zu hull points on it, %zu kept; kept top %.2f mm (bit top 110), %zu parts dropped\n",
+              crate_points, on_crate, top, tool.components_dropped);
+  EXPECT_GT(crate_points, 1000u);
+  EXPECT_EQ(on_crate, 0u);
+  EXPECT_GT(top, 109.0);
+  EXPECT_GE(tool.components_dropped, 1u);
+}

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <limits>
 
 #include "isolate_steps.hpp"
 
@@ -42,6 +43,21 @@ std::uint32_t largest_component(const Components& parts) {
   std::uint32_t best = 0;
   for (std::uint32_t l = 1; l < parts.size.size(); ++l) {
     if (best == 0 || parts.size[l] > parts.size[best]) best = l;
+  }
+  return best;
+}
+
+std::uint32_t highest_component(const OccupancyGrid& grid, const Components& parts, const Eigen::Vector3d& up) {
+  std::vector<double> top(parts.size.size(), -std::numeric_limits<double>::infinity());
+  for (int k = 0; k < grid.size.z(); ++k)
+    for (int j = 0; j < grid.size.y(); ++j)
+      for (int i = 0; i < grid.size.x(); ++i) {
+        const std::uint32_t label = parts.label[grid.index(i, j, k)];
+        if (label != 0) top[label] = std::max(top[label], grid.centre(i, j, k).dot(up));
+      }
+  std::uint32_t best = 0;
+  for (std::uint32_t l = 1; l < parts.size.size(); ++l) {
+    if (best == 0 || top[l] > top[best] || (top[l] == top[best] && parts.size[l] > parts.size[best])) best = l;
   }
   return best;
 }

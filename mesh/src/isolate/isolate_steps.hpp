@@ -16,6 +16,8 @@ struct Components {
 Components connected_components(const OccupancyGrid& grid);
 // The label of the largest part (the first in cell order on ties), 0 when the grid is empty.
 std::uint32_t largest_component(const Components& parts);
+// The part that reaches highest along `up` (the larger on ties), 0 when the grid is empty.
+std::uint32_t highest_component(const OccupancyGrid& grid, const Components& parts, const Eigen::Vector3d& up);
 OccupancyGrid keep_component(const OccupancyGrid& grid, const Components& parts, std::uint32_t label);
 
 struct SectionProfile {

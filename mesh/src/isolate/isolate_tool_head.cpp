@@ -39,21 +39,26 @@ IsolatedTool isolate_tool_head(const CarvedHull& hull, const IsolationOptions& o
   IsolatedTool tool;
   tool.up = up;
 
-  // Clutter and shadows first, so that they do not widen the profile.
-  const Components all = connected_components(hull.occupancy);
-  OccupancyGrid region = keep_component(hull.occupancy, all, largest_component(all));
-  tool.components_dropped = all.size.size() - 2;
-
-  const SectionProfile profile = section_profile(region, up);
-  tool.section_area_mm2 = profile.area_mm2;
-  tool.profile_base_height_mm = profile.base_height;
-  tool.profile_step_mm = profile.step;
   if (!std::isfinite(options.stand_height_mm) || options.stand_height_mm < 0.0) {
     throw Error(fmt::format("IsolationOptions::stand_height_mm = {} is not a height; give the stand's measured height "
                             "above the board in mm (--stand-height), or 0 to find the stand automatically.",
                             options.stand_height_mm));
   }
   const bool given = options.stand_height_mm > 0.0;
+
+  // Clutter and shadows first, so that they do not widen the profile. With the stand's height
+  // given, the tool stands on a stand, so the part kept is the one that reaches highest: a wide
+  // box on the table, with the roof its silhouettes cannot carve away, can outweigh the tool and
+  // its stand.
+  const Components all = connected_components(hull.occupancy);
+  OccupancyGrid region =
+      keep_component(hull.occupancy, all, given ? highest_component(hull.occupancy, all, up) : largest_component(all));
+  tool.components_dropped = all.size.size() - 2;
+
+  const SectionProfile profile = section_profile(region, up);
+  tool.section_area_mm2 = profile.area_mm2;
+  tool.profile_base_height_mm = profile.base_height;
+  tool.profile_step_mm = profile.step;
   const StandCut cut =
       given ? given_stand_cut(profile, options.stand_height_mm, options.neck_tolerance, options.neck_search_mm)
             : find_stand_cut(profile, options.stand_area_ratio, options.neck_tolerance, options.neck_search_mm);
