@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -85,15 +86,6 @@ std::string python_interpreter() {
   return "/usr/bin/python3";
 }
 
-// The shortest of 15 or 17 digits that reads back as the same double: the script gets exactly
-// what was given, and a message shows 0.1 as 0.1.
-std::string fmt_number(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.15g", x);
-  if (std::strtod(buffer, nullptr) != x) std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
-
 int run_and_wait(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -115,10 +107,12 @@ int run_train(const TrainOptions& o) {
     throw Error("--size " + std::to_string(o.size) + " is outside 32..512; give the network input side in pixels, e.g. 96.");
   if (o.width < 4 || o.width > 256)
     throw Error("--width " + std::to_string(o.width) + " is outside 4..256; give small_resnet's first-stage channels, e.g. 16.");
+  // fmt's "{}" is the shortest text that reads back as the same double: the script gets exactly
+  // what was given, and a message shows 0.1 as 0.1.
   if (!(o.zoom >= 1.0 && o.zoom <= 2.0))  // written so that NaN is refused too
-    throw Error("--zoom " + fmt_number(o.zoom) + " is outside 1..2; give the augmentation's largest zoom, e.g. 1.1 (1: none).");
+    throw Error("--zoom " + fmt::format("{}", o.zoom) + " is outside 1..2; give the augmentation's largest zoom, e.g. 1.1 (1: none).");
   if (!(o.shift >= 0.0 && o.shift <= 0.5))
-    throw Error("--shift " + fmt_number(o.shift) + " is outside 0..0.5; give the augmentation's largest shift, e.g. 0.06 (0: none).");
+    throw Error("--shift " + fmt::format("{}", o.shift) + " is outside 0..0.5; give the augmentation's largest shift, e.g. 0.06 (0: none).");
   if (!o.weights.empty() && !fs::is_regular_file(o.weights))
     throw Error("--weights " + o.weights + " does not exist; give a PyTorch state_dict file (.pth) for --arch.");
   const fs::path script = training_script();
@@ -130,7 +124,7 @@ int run_train(const TrainOptions& o) {
                                    o.library, "--out", o.out, "--epochs", std::to_string(o.epochs), "--size",
                                    std::to_string(o.size), "--seed", std::to_string(o.seed), "--threads",
                                    std::to_string(o.threads), "--arch", o.arch, "--width", std::to_string(o.width),
-                                   "--zoom", fmt_number(o.zoom), "--shift", fmt_number(o.shift)};
+                                   "--zoom", fmt::format("{}", o.zoom), "--shift", fmt::format("{}", o.shift)};
   if (!o.weights.empty()) args.insert(args.end(), {"--weights", o.weights});
   std::fflush(stdout);
   const int code = run_and_wait(args);

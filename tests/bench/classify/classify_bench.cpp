@@ -35,13 +35,16 @@ namespace {
 namespace fs = std::filesystem;
 using namespace ttool;
 
+// The side the bench's recipes render at; sets at another side are derived from them.
+constexpr int kRecipeSide = 96;
+
 struct Options {
   std::string library;
   int train_count = 5500;
   int eval_count = 1100;
   int epochs = 15;
   int size = 96;
-  int render_side = 96;  // the training and evaluation renders' side; the recipes' own is 96
+  int render_side = kRecipeSide;  // the training and evaluation renders' side
   int width = 16;  // small_resnet's first-stage channels
   std::string arch = "small_resnet";
   std::string zoom = "1", shift = "0";  // the training augmentation's largest zoom and shift
@@ -83,7 +86,7 @@ void split_hdri(const fs::path& real, const fs::path& cache) {
 // The recipe at another image side, written into the cache. A larger network input needs
 // larger renders: upscaled 96 px renders hold no more of the chain bar's head than before.
 fs::path recipe_at_side(const fs::path& recipe, int side, const fs::path& cache) {
-  if (side == 96) return recipe;
+  if (side == kRecipeSide) return recipe;
   YAML::Emitter out;
   try {
     YAML::Node node = YAML::LoadFile(recipe.string());
@@ -98,9 +101,9 @@ fs::path recipe_at_side(const fs::path& recipe, int side, const fs::path& cache)
   return copy;
 }
 
-// The cache folder of a rendered set: the 96 px sets keep their old names.
+// The cache folder of a rendered set: the recipes' own sets keep their old names.
 fs::path set_folder(const fs::path& cache, const std::string& set, int side) {
-  return cache / (side == 96 ? set : set + "_s" + std::to_string(side));
+  return cache / (side == kRecipeSide ? set : set + "_s" + std::to_string(side));
 }
 
 struct Sample {
@@ -234,7 +237,7 @@ int run_benchmark(const Options& o) {
   // 2. Train (kept when the model of this count and epoch number exists).
   const fs::path model = cache / ("model_" + std::to_string(o.train_count) + "_e" + std::to_string(o.epochs) + "_s" +
                                   std::to_string(o.size) + (o.width == 16 ? "" : "_w" + std::to_string(o.width)) +
-                                  (o.render_side == 96 ? "" : "_r" + std::to_string(o.render_side)) +
+                                  (o.render_side == kRecipeSide ? "" : "_r" + std::to_string(o.render_side)) +
                                   "_z" + o.zoom + "_t" + o.shift +
                                   (o.arch == "small_resnet" ? "" : "_" + o.arch));
   if (!fs::is_regular_file(model / "model.onnx"))
