@@ -46,11 +46,11 @@ cv::Mat to_bgr(const render::RenderOutput& out) {
   return image;
 }
 
-cv::Mat render_frame(bool occluded) {
+cv::Mat render_frame(bool occluded, const Pose& camera_from_model, const Camera& camera) {
   render::Scene scene;
   render::SceneObject tool;
   tool.mesh = std::make_shared<TriangleMesh>(spade_bit_mesh());
-  tool.world_from_model = ground_truth_pose();
+  tool.world_from_model = camera_from_model;
   tool.material = render::Diffuse{render::Rgb(0.75f, 0.55f, 0.15f), {}, {}, 0.3f, 0.5f};
   tool.instance_id = 1;
   scene.objects.push_back(tool);
@@ -67,7 +67,7 @@ cv::Mat render_frame(bool occluded) {
   render::RenderOptions options;
   options.samples_per_pixel = 1;
   options.max_bounces = 1;
-  return to_bgr(render::render_image(scene, tracking_camera(), 11, options));
+  return to_bgr(render::render_image(scene, camera, 11, options));
 }
 
 }  // namespace
@@ -135,13 +135,17 @@ Pose ground_truth_pose() {
   return make_pose(R, Eigen::Vector3d(-40.0, 45.0, 150.0), "the test pose");
 }
 
+cv::Mat render_tool_frame(const Pose& camera_from_model, const Camera& camera) {
+  return render_frame(false, camera_from_model, camera);
+}
+
 const cv::Mat& clean_frame() {
-  static const cv::Mat frame = render_frame(false);
+  static const cv::Mat frame = render_frame(false, ground_truth_pose(), tracking_camera());
   return frame;
 }
 
 const cv::Mat& occluded_frame() {
-  static const cv::Mat frame = render_frame(true);
+  static const cv::Mat frame = render_frame(true, ground_truth_pose(), tracking_camera());
   return frame;
 }
 

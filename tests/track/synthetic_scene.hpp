@@ -27,6 +27,8 @@ Pose ground_truth_pose();
 // Rendered once per process: the tool alone, and the tool with a plate in front hiding all of it.
 const cv::Mat& clean_frame();
 const cv::Mat& occluded_frame();
+// The tool alone at another pose, through another camera, rendered like clean_frame().
+cv::Mat render_tool_frame(const Pose& camera_from_model, const Camera& camera);
 
 // The paper's metrics: position error of the bit's tip and base (mm) and the axis angle (degrees).
 struct PoseError {

@@ -41,6 +41,7 @@ void check_config(const TrackerConfig& c) {
   if (!(c.mount_axial_weight >= 0.0)) fail("mount_axial_weight must be >= 0 (0 switches the mount prior off)");
   if (!(c.mount_learning_rate > 0.0 && c.mount_learning_rate <= 1.0)) fail("mount_learning_rate must lie in (0, 1]");
   if (c.mount_warmup_frames < 0) fail("mount_warmup_frames must be >= 0");
+  if (!(c.mount_prediction >= 0.0 && c.mount_prediction <= 1.0)) fail("mount_prediction must lie in [0, 1]");
   const int b = c.histogram_bins;
   if (b < 2 || b > 64 || (b & (b - 1)) != 0) fail("histogram_bins must be a power of two from 2 to 64");
   if (!(c.learning_rate_foreground >= 0.0 && c.learning_rate_foreground <= 1.0) ||
@@ -50,6 +51,15 @@ void check_config(const TrackerConfig& c) {
 }
 
 bool finite_pose(const Pose& pose) { return pose.matrix().allFinite(); }
+
+// The pose a share `t` of the way from `a` to `b`: rotations slerped, translations mixed.
+Pose blend(const Pose& a, const Pose& b, double t) {
+  const Eigen::Quaterniond from(a.linear()), to(b.linear());
+  Pose out = a;
+  out.linear() = from.slerp(t, to).normalized().toRotationMatrix();
+  out.translation() = (1.0 - t) * a.translation() + t * b.translation();
+  return out;
+}
 
 }  // namespace
 
@@ -84,6 +94,8 @@ struct Tracker::State {
   std::optional<Pose> mount;
   int tracked_since_outside_pose = 0;
 
+  bool keeps_mount() const { return config.mount_axial_weight > 0.0 || config.mount_prediction > 0.0; }
+
   void forget_mount() {
     mount.reset();
     tracked_since_outside_pose = 0;
@@ -99,11 +111,7 @@ struct Tracker::State {
     }
     const int averaged = tracked_since_outside_pose - config.mount_warmup_frames;
     const double rate = std::max(config.mount_learning_rate, 1.0 / averaged);
-    const Eigen::Quaterniond from(mount->linear()), to(tracked.linear());
-    Pose next = *mount;
-    next.linear() = from.slerp(rate, to).normalized().toRotationMatrix();
-    next.translation() = (1.0 - rate) * mount->translation() + rate * tracked.translation();
-    mount = next;
+    mount = blend(*mount, tracked, rate);
   }
 
   const View& view_for(const Pose& T) const {
@@ -227,6 +235,7 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
   }
 
   Pose refined = s.pose;
+  if (s.mount && !s.acquiring && s.config.mount_prediction > 0.0) refined = blend(s.pose, *s.mount, s.config.mount_prediction);
   StepPrior prior;
   prior.prediction = s.pose;
   if (s.mount && s.config.mount_axial_weight > 0.0) prior.mount = &*s.mount;
@@ -255,12 +264,15 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
     s.forget_mount();
   } else if (result.score < s.config.freeze_below) {
     result.status = TrackStatus::freeze;
+    // The refined pose is not trusted, but the mount still is: the bit has moved on its mount
+    // since the last good frame, and the mount pose is the best guess of where it is now.
+    if (s.mount && s.config.mount_prediction > 0.0) s.pose = blend(s.pose, *s.mount, s.config.mount_prediction);
   } else {
     result.status = TrackStatus::track;
     s.pose = refined;
     s.acquiring = false;
     s.colours_confirmed = true;
-    if (s.config.mount_axial_weight > 0.0) s.update_mount(s.pose);
+    if (s.keeps_mount()) s.update_mount(s.pose);
     s.learn_colours(bgr, s.pose, false);
   }
   result.pose = s.pose;

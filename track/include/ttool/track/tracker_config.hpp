@@ -79,6 +79,13 @@ struct TrackerConfig {
   // TRACK frames after a pose given from outside that do not enter the mean: the refiner is still
   // converging from the user's rough pose, and the mean must not hold what it has not corrected.
   int mount_warmup_frames = 15;
+  // Where a tracked frame's refinement starts, and where a FREEZE frame leaves the pose: 0 at the
+  // previous frame's pose (TTool's behaviour), 1 at the mount pose once there is one, between
+  // them in proportion. A power tool shakes faster than the frame rate, so each frame is a fresh
+  // draw around the mount pose, which is nearer to it on average than the previous draw is
+  // (benchmark, tip / base: 3.03 / 3.28 mm -> 2.58 / 2.77 mm, docs/benchmarks.md). Set 0 for a camera that
+  // is not fixed to the tool.
+  double mount_prediction = 1.0;
 
   // Colour statistics: RGB histograms with this many bins per channel (a power of two), learnt
   // from pixels along the lines after each tracked frame.

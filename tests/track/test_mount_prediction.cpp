@@ -1,0 +1,147 @@
+// Issue 7: a camera fixed on a shaking power tool. The shake is faster than the frame rate, so each
+// frame is a fresh draw around one mount pose; starting each frame's refinement from the mount
+// pose (TrackerConfig::mount_prediction) must follow the tool more closely than starting from the
+// previous frame's pose, which is itself a draw away from it.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "synthetic_scene.hpp"
+#include "ttool/track/tracker.hpp"
+
+namespace {
+
+using namespace ttool;
+
+constexpr int kFrames = 36;
+// Scored after the lock-on and the mount's warm-up (TrackerConfig::mount_warmup_frames = 15).
+constexpr int kScoredFrom = 20;
+
+// Half the TTool camera's size, for test speed.
+const Camera& camera() {
+  static const Camera half = test::tracking_camera().resized(640, 360);
+  return half;
+}
+
+// The bit in the chuck below the camera, its axis running away from it and slightly up: the
+// benchmark's mount, from which the translation along the axis shows only at the tip end.
+Pose mount_pose() {
+  const double pitch = 13.0 * M_PI / 180.0;
+  const Eigen::Vector3d axis(0.0, -std::sin(pitch), std::cos(pitch));
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d::UnitX();
+  R.col(1) = axis.cross(Eigen::Vector3d::UnitX());
+  R.col(2) = axis;
+  return make_pose(R, Eigen::Vector3d(0.0, 45.0, 40.0), "the mount pose");
+}
+
+// The camera shakes on its mount: a turn about its own centre of up to 0.5° about each axis and
+// a shift of up to 1 mm along each (the benchmark's vibration), drawn afresh for every frame.
+std::vector<Pose> shaken_truths() {
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<Pose> truths;
+  for (int k = 0; k < kFrames; ++k) {
+    const Eigen::Vector3d turn(unit(rng), unit(rng), unit(rng)), shift(unit(rng), unit(rng), unit(rng));
+    Pose shake = Pose::Identity();
+    shake.linear() = Eigen::AngleAxisd(0.5 * M_PI / 180.0 * turn.norm(), turn.normalized()).toRotationMatrix();
+    shake.translation() = shift;
+    truths.push_back(shake * mount_pose());
+  }
+  return truths;
+}
+
+const std::vector<cv::Mat>& shaken_frames(const std::vector<Pose>& truths) {
+  static const std::vector<cv::Mat> frames = [&] {
+    std::vector<cv::Mat> out;
+    for (const Pose& truth : truths) out.push_back(test::render_tool_frame(truth, camera()));
+    return out;
+  }();
+  return frames;
+}
+
+struct Following {
+  double tip_mm = 0.0, base_mm = 0.0, axis_deg = 0.0;
+  int tracked = 0;
+  // A blank frame after the sequence: its status, and how far the last tracked pose and the
+  // pose the blank frame leaves are from the mount (tip + base, mm).
+  track::TrackStatus blank_status = track::TrackStatus::track;
+  double last_from_mount_mm = 0.0, blank_from_mount_mm = 0.0;
+};
+
+double tip_plus_base(const Pose& a, const Pose& b) {
+  const auto e = test::pose_error(a, b);
+  return e.tip_mm + e.base_mm;
+}
+
+// One short pass a frame: on this clean, well-lit scene the full refiner recovers any shake
+// within the frame from either start, as it cannot on the benchmark's brushed metal and clutter
+// (docs/benchmarks.md); a refiner that only goes part of the way shows what the start is worth.
+track::TrackerConfig partial_refiner() {
+  track::TrackerConfig config;
+  config.segment_scales = {2};
+  config.newton_steps_per_pass = 1;
+  return config;
+}
+
+Following follow(double mount_prediction, const std::vector<Pose>& truths, track::TrackerConfig config) {
+  config.mount_prediction = mount_prediction;
+  track::Tracker tracker(test::spade_bit_model(), camera(), test::perturbed(truths.front(), 2.0, 2.0, 5), config);
+  const std::vector<cv::Mat>& frames = shaken_frames(truths);
+  Following f;
+  for (int k = 0; k < kFrames; ++k) {
+    const track::FrameResult r = tracker.process(frames[static_cast<std::size_t>(k)]);
+    if (k < kScoredFrom) continue;
+    const auto e = test::pose_error(r.pose, truths[static_cast<std::size_t>(k)]);
+    f.tip_mm += e.tip_mm / (kFrames - kScoredFrom);
+    f.base_mm += e.base_mm / (kFrames - kScoredFrom);
+    f.axis_deg += e.axis_deg / (kFrames - kScoredFrom);
+    f.tracked += r.status == track::TrackStatus::track;
+    if (k + 1 == kFrames) f.last_from_mount_mm = tip_plus_base(r.pose, mount_pose());
+  }
+  // No tool in sight: below freeze_below (and below reset_below unless that is 0).
+  const cv::Mat blank(camera().height(), camera().width(), CV_8UC3, cv::Scalar(128, 128, 128));
+  const track::FrameResult r = tracker.process(blank);
+  f.blank_status = r.status;
+  f.blank_from_mount_mm = tip_plus_base(r.pose, mount_pose());
+  return f;
+}
+
+TEST(MountPrediction, FollowsAShakingMountMoreCloselyThanThePreviousPose) {
+  const std::vector<Pose> truths = shaken_truths();
+  const Following previous = follow(0.0, truths, partial_refiner()), mount = follow(1.0, truths, partial_refiner());
+  std::printf("[ metrics  ] from the previous pose: tip %.3f mm, base %.3f mm, axis %.3f deg, %d TRACK\n", previous.tip_mm,
+              previous.base_mm, previous.axis_deg, previous.tracked);
+  std::printf("[ metrics  ] from the mount pose:    tip %.3f mm, base %.3f mm, axis %.3f deg, %d TRACK\n", mount.tip_mm,
+              mount.base_mm, mount.axis_deg, mount.tracked);
+  EXPECT_EQ(mount.tracked, kFrames - kScoredFrom);
+  EXPECT_LT(mount.tip_mm + mount.base_mm, 0.75 * (previous.tip_mm + previous.base_mm));
+  EXPECT_LT(mount.tip_mm, 1.0);
+  EXPECT_LT(mount.base_mm, 1.0);
+}
+
+// A FREEZE frame does not trust its refinement, but the mount still holds: the pose goes to the
+// mount pose (the mean of the tracked frames), nearer the tool's mean place than the last draw.
+TEST(MountPrediction, AFreezeFrameHoldsTheMountPose) {
+  const std::vector<Pose> truths = shaken_truths();
+  // The full refiner, which follows the shake from either start; never RESET, so that the blank
+  // frame FREEZEs (the thresholds are the user's to set).
+  track::TrackerConfig config;
+  config.reset_below = 0.0;
+  const Following previous = follow(0.0, truths, config), mount = follow(1.0, truths, config);
+  std::printf("[ metrics  ] blank frame: %s; from the mount, tip + base: last tracked %.3f mm, after the blank frame %.3f mm "
+              "(without the mount prediction %.3f -> %.3f mm)\n",
+              std::string(track::to_string(mount.blank_status)).c_str(), mount.last_from_mount_mm, mount.blank_from_mount_mm,
+              previous.last_from_mount_mm, previous.blank_from_mount_mm);
+  ASSERT_EQ(mount.blank_status, track::TrackStatus::freeze);
+  ASSERT_EQ(previous.blank_status, track::TrackStatus::freeze);
+  EXPECT_NEAR(previous.blank_from_mount_mm, previous.last_from_mount_mm, 1e-9) << "without it FREEZE keeps the pose";
+  // Measured 0.99 mm against 1.77 mm: the mean of 20 tracked draws still carries their errors.
+  EXPECT_LT(mount.blank_from_mount_mm, 1.2);
+  EXPECT_LT(mount.blank_from_mount_mm, 0.7 * mount.last_from_mount_mm);
+}
+
+}  // namespace
