@@ -126,6 +126,35 @@ TEST_F(TrackCli, PrepareTrackerWritesADeterministicModelAndTrackWritesEveryOutpu
   EXPECT_EQ(slurp(out2), slurp(out)) << "same input, same poses.jsonl";
 }
 
+TEST_F(TrackCli, AdvisesViewsAtTheCamerasDistanceAndIsQuietOnceTheyAreThere) {
+  const std::string prepare = "library prepare-tracker twist_drill_bit_32_165 --subdivisions 2 --points 100 --image-size 300 --library " + lib();
+  auto r = run_command(ttool_cmd(prepare));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path frames = *dir_ / "frames_distance";
+  fs::create_directories(frames);
+  write_frame(frames / "frame_0.ppm", 0);
+  write_camera(*dir_ / "camera_distance.yml");
+  // The model's centre (z = 82.5 mm) 83 mm from the camera; the default views are 250 mm away.
+  std::ofstream(*dir_ / "init_distance.json") << R"({"cam_R_m2c": [1, 0, 0, 0, 0, -1, 0, 1, 0], "cam_t_m2c": [0, 60, 80]})";
+  const std::string track = "track --library " + lib() + " --tool twist_drill_bit_32_165 --camera " +
+                            (*dir_ / "camera_distance.yml").string() + " --input " + frames.string() + " --init " +
+                            (*dir_ / "init_distance.json").string() + " --out " + (*dir_ / "distance.jsonl").string();
+  r = run_command(ttool_cmd(track));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto advice = r.output.find("--sphere-radius ");
+  ASSERT_NE(advice, std::string::npos) << "no advice on the view distance:\n" << r.output;
+  EXPECT_NE(r.output.find("camera 83 mm from it"), std::string::npos) << r.output;
+  // Never nearer than 10 % outside the bounding sphere (a radius of about 84 mm here): 92-93 mm.
+  const int radius = std::stoi(r.output.substr(advice + 16));
+  EXPECT_GE(radius, 91);
+  EXPECT_LE(radius, 93);
+  r = run_command(ttool_cmd(prepare + " --sphere-radius " + std::to_string(radius)));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = run_command(ttool_cmd(track));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("--sphere-radius"), std::string::npos) << r.output;
+}
+
 TEST_F(TrackCli, WrongToolCameraOrMissingModelGiveOneClearSentence) {
   write_camera(*dir_ / "camera_ok.yml");
   std::ofstream(*dir_ / "init_ok.json") << R"({"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [0, 0, 200]})";

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -92,6 +93,19 @@ std::string choose_tool(const TrackOptions& o, const ToolLibrary& library, const
   return settled.with_fit.front().tool_id;
 }
 
+// The views' contours are perspective contours from their own distance; from a camera much
+// nearer (a camera on the tool) the contour generators differ, and the benchmark loses about
+// 0.5 mm to that (docs/tracker.md, *View distance*).
+void warn_if_views_are_far_from_the_camera(const track::ViewpointModel& model, const Pose& initial, const ToolLibrary& library,
+                                           const std::string& id) {
+  const double camera_distance = (initial * model.centre_mm).norm();
+  const double suited = model.view_distance_for(camera_distance);
+  if (std::abs(model.sphere_radius_mm - suited) <= 0.3 * suited) return;
+  spdlog::warn("The tracker model's views are {:.0f} mm from the tool but the initial pose puts the camera {:.0f} mm from it; "
+               "for the best accuracy run `ttool library prepare-tracker {} --library {} --sphere-radius {:.0f}`.",
+               model.sphere_radius_mm, camera_distance, id, library.root().string(), suited);
+}
+
 int run_track(const TrackOptions& o) {
   const ToolLibrary library = ToolLibrary::open(o.library);
   if (o.tool.empty() && o.classifier.empty())
@@ -106,6 +120,7 @@ int run_track(const TrackOptions& o) {
   const bool has_first = source.next(bgr);
   if (!has_first) throw Error("--input " + o.input + " has no frames; give a video or folder with at least one frame.");
   if (!model) model = track::load_tracker_model(library, choose_tool(o, library, camera, initial, bgr));
+  warn_if_views_are_far_from_the_camera(*model, initial, library, o.tool.empty() ? std::string("ID") : o.tool);
   track::TrackerConfig config;
   config.reset_below = o.reset_below;
   config.freeze_below = o.freeze_below;

@@ -236,6 +236,10 @@ ViewpointModel build_viewpoint_model(const TriangleMesh& mesh, const ViewpointMo
   return model;
 }
 
+double ViewpointModel::view_distance_for(double camera_distance_mm) const {
+  return std::ceil(std::max(camera_distance_mm, 1.1 * bounding_radius_mm));
+}
+
 const View& ViewpointModel::closest_view(const Eigen::Vector3d& direction_model) const {
   if (views.empty()) throw Error("The tracker model has no views; rebuild it with `ttool library prepare-tracker`.");
   const Eigen::Vector3f d = direction_model.cast<float>();

@@ -59,6 +59,10 @@ struct ViewpointModel {
 
   // The view whose direction is closest to `direction_model` (unit, model frame).
   const View& closest_view(const Eigen::Vector3d& direction_model) const;
+  // The view distance (ViewpointModelOptions::sphere_radius_mm) that suits a camera whose centre
+  // is `camera_distance_mm` from the model's centre: that distance, but never closer than the
+  // views can be (10 % outside the bounding sphere), rounded up to whole mm.
+  double view_distance_for(double camera_distance_mm) const;
 };
 
 // Number of views a geodesic sphere of `subdivisions` has: 10 · 4^n + 2.
