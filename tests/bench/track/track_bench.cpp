@@ -27,6 +27,7 @@
 #include "ttool/core/atomic_file.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/core/library.hpp"
+#include "ttool/core/mesh_io.hpp"
 #include "ttool/track/library_tracker_model.hpp"
 #include "ttool/track/tracker.hpp"
 
@@ -62,7 +63,7 @@ Pose perturbed(const Pose& truth, const Eigen::Vector3d& centre_model, double mm
   return out;
 }
 
-track::ViewpointModel tracker_model(const ToolLibrary& library, const std::string& id) {
+track::ViewpointModel library_tracker_model(const ToolLibrary& library, const std::string& id) {
   if (!fs::exists(track::tracker_model_path(library, id))) {
     const auto start = std::chrono::steady_clock::now();
     auto model = track::prepare_tracker_model(library, id);
@@ -73,15 +74,38 @@ track::ViewpointModel tracker_model(const ToolLibrary& library, const std::strin
   return track::load_tracker_model(library, id);
 }
 
-SequenceResult track_sequence(const bench::Sequence& sequence, const ToolLibrary& library, const Camera& camera,
-                              unsigned seed, const track::TrackerConfig& config) {
-  track::ViewpointModel model = tracker_model(library, sequence.tool_id);
-  const Eigen::Vector3d centre = model.centre_mm;
+// One sequence's tracker, as a user would start it: the rough pose, and the tool's views
+// prepared at the distance that rough pose puts the camera from the tool (what `ttool track`
+// advises), unless `library_views` keeps the library's model as it is.
+struct SequenceStart {
+  track::ViewpointModel model;
+  Pose pose;
+};
+
+SequenceStart sequence_start(const bench::Sequence& sequence, const ToolLibrary& library, unsigned seed, bool library_views) {
+  SequenceStart start{library_tracker_model(library, sequence.tool_id), {}};
+  std::mt19937 rng(seed * 1000u + static_cast<unsigned>(sequence.scene_id));
+  start.pose = perturbed(sequence.frames.front().truth, start.model.centre_mm, 5.0, 5.0, rng);
+  const double distance = start.model.view_distance_for((start.pose * start.model.centre_mm).norm());
+  if (library_views || std::abs(distance - start.model.sphere_radius_mm) <= 0.1 * distance) return start;
+  track::ViewpointModelOptions options;
+  options.sphere_subdivisions = 4;
+  options.points_per_view = start.model.points_per_view;
+  options.image_size = start.model.image_size;
+  options.depth_offset_stride_mm = start.model.depth_offset_stride_mm;
+  options.sphere_radius_mm = distance;
+  const auto t0 = std::chrono::steady_clock::now();
+  start.model = track::build_viewpoint_model(read_mesh(library.model_path(sequence.tool_id)), options);
+  std::fprintf(stderr, "built the views of %s at %.0f mm in %.1f s\n", sequence.tool_id.c_str(), distance,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return start;
+}
+
+SequenceResult track_sequence(const bench::Sequence& sequence, SequenceStart start, const ToolLibrary& library,
+                              const Camera& camera, const track::TrackerConfig& config, bool restart_at_truth) {
   const ToolEntry entry = library.get(sequence.tool_id);
   const bench::ToolAxis axis{entry.qa.bbox_min.z(), entry.qa.bbox_max.z()};
-  std::mt19937 rng(seed * 1000u + static_cast<unsigned>(sequence.scene_id));
-  const Pose start = perturbed(sequence.frames.front().truth, centre, 5.0, 5.0, rng);
-  track::Tracker tracker(std::move(model), camera, start, config);
+  track::Tracker tracker(std::move(start.model), camera, start.pose, config);
 
   SequenceResult result;
   result.tool_id = sequence.tool_id;
@@ -90,6 +114,7 @@ SequenceResult track_sequence(const bench::Sequence& sequence, const ToolLibrary
     if (bgr.empty()) throw Error(fmt::format("{} cannot be read; render the set again.", frame.rgb.string()));
     const auto wall0 = std::chrono::steady_clock::now();
     const double cpu0 = thread_cpu_ms();
+    if (restart_at_truth && &frame != &sequence.frames.front()) tracker.set_pose(frame.truth);
     const track::FrameResult r = tracker.process(bgr);
     result.cpu_ms.push_back(thread_cpu_ms() - cpu0);
     result.wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count());
@@ -180,6 +205,13 @@ int run(int argc, char** argv) {
   app.add_option("--set", settings, "Change a TrackerConfig field, NAME=VALUE (repeatable; segment_scales=6,4,2,1,1)");
   app.add_option("--per-frame", per_frame, "Also write every frame's errors, status, score and time to this CSV file");
   app.add_option("--real-data", real_data, "Real data folder (TTool's calibration, HDRIs, eval_results.csv)")->capture_default_str();
+  bool restart_at_truth = false, library_views = false;
+  app.add_flag("--library-views", library_views,
+               "Track with the library's tracker models as they are, instead of views built at the distance of the rough "
+               "start pose");
+  app.add_flag("--restart-at-truth", restart_at_truth,
+               "Diagnosis: every frame after the first starts from its ground truth, which measures the refiner's accuracy "
+               "apart from following the motion");
   CLI11_PARSE(app, argc, argv);
 
   const fs::path real = fs::weakly_canonical(real_data);
@@ -215,7 +247,8 @@ int run(int argc, char** argv) {
   std::vector<bench::Sequence> sequences_read;
   for (const int scene : scenes) sequences_read.push_back(bench::read_sequence(data_dir, scene));
   // Tracker models are built (on all cores) before any timing starts.
-  for (const auto& sequence : sequences_read) tracker_model(library, sequence.tool_id);
+  std::vector<SequenceStart> starts;
+  for (const auto& sequence : sequences_read) starts.push_back(sequence_start(sequence, library, seed, library_views));
 
   track::TrackerConfig config;
   for (const auto& setting : settings) bench::apply_tracker_setting(config, setting, "--set");
@@ -226,10 +259,11 @@ int run(int argc, char** argv) {
     // The tracker's own work on one thread, as on the tool's onboard computer.
     const tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
     cv::setNumThreads(1);
-    for (const auto& sequence : sequences_read) {
+    for (std::size_t k = 0; k < sequences_read.size(); ++k) {
+      const bench::Sequence& sequence = sequences_read[k];
       std::fprintf(stderr, "tracking scene %d (%s, %zu frames)\n", sequence.scene_id, sequence.tool_id.c_str(),
                    sequence.frames.size());
-      results.push_back(track_sequence(sequence, library, camera, seed, config));
+      results.push_back(track_sequence(sequence, std::move(starts[k]), library, camera, config, restart_at_truth));
     }
   }
 
@@ -238,6 +272,8 @@ int run(int argc, char** argv) {
   std::printf("machine: %s (at the start); load average %.2f at the end\n", machine_before.c_str(), bench::load_average());
   std::string changed;
   for (const auto& setting : settings) changed += " " + setting;
+  std::printf("views: %s\n", library_views ? "the library's tracker models" : "built at the rough start pose's distance");
+  if (restart_at_truth) std::printf("every frame after the first starts from its ground truth (--restart-at-truth)\n");
   std::printf("tracker configuration: %s\n\n", changed.empty() ? "the defaults" : ("defaults but" + changed).c_str());
   std::printf("| tool | frames | tip mm | base mm | axis ° | success (2 mm, 2°) | TRACK/FREEZE/RESET | wall ms median / p95 | "
               "CPU ms median / p95 | TTool tip mm | TTool base mm | TTool axis ° |\n");
