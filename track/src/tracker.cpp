@@ -237,7 +237,7 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
   Pose refined = s.pose;
   if (s.mount && !s.acquiring && s.config.mount_prediction > 0.0) refined = blend(s.pose, *s.mount, s.config.mount_prediction);
   StepPrior prior;
-  prior.prediction = s.pose;
+  prior.prediction = refined;
   if (s.mount && s.config.mount_axial_weight > 0.0) prior.mount = &*s.mount;
   const int rounds = s.acquiring ? s.config.acquisition_rounds : 1;
   for (int round = 0; round < rounds; ++round) {
