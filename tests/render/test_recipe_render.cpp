@@ -13,6 +13,7 @@
 #include "ttool/render/recipe.hpp"
 #include "ttool/render/recipe_frame.hpp"
 #include "ttool/render/shapes.hpp"
+#include "../../render/src/recipe/recipe_internal.hpp"
 
 namespace tr = ttool::render;
 
@@ -222,6 +223,27 @@ TEST(RecipeRender, SequenceDrillsIntoTimberUpToFullOcclusion) {
   EXPECT_GT(full.back(), 50u);  // the tool is still in the view, inside the wood
   EXPECT_EQ(visible.back(), 0u) << "fully occluded at the end";
   EXPECT_LT(visible[4], visible[3]);
+}
+
+// The shake while drilling is drilling_vibration_factor × the approach's; the approach itself
+// does not depend on it.
+TEST(RecipeRender, SequenceShakesByTheDrillingFactorOnlyWhileDrilling) {
+  auto pose = [](double factor, int index) {
+    const tr::Recipe recipe = recipe_of(std::string("kind: sequence\nseed: 2\n") + kCamera +
+                                        "output: {size: [128, 72]}\n"
+                                        "sequence: {frames: 10, drilling_share: 0.4, vibration_mm: 1, vibration_deg: 0.5, "
+                                        "drilling_vibration_factor: " + std::to_string(factor) + "}\n");
+    return tr::recipe_detail::sample_sequence_frame(recipe, test_inputs(), tr::frame_slot(recipe, index)).instances.at(0).camera_from_model;
+  };
+  // Frame 2 approaches, frame 8 drills; factor 0 gives the unshaken pose while drilling.
+  EXPECT_TRUE(pose(1.0, 2).isApprox(pose(3.0, 2), 1e-12)) << "the approach changed with the drilling factor";
+  const Eigen::Isometry3d still = pose(0.0, 8);
+  const double shake1 = (pose(1.0, 8).translation() - still.translation()).norm();
+  const double shake3 = (pose(3.0, 8).translation() - still.translation()).norm();
+  EXPECT_GT(shake1, 0.05);
+  EXPECT_NEAR(shake3 / shake1, 3.0, 0.05);
+  EXPECT_THROW(recipe_of(std::string("kind: sequence\n") + kCamera + "sequence: {drilling_vibration_factor: 11}\n"),
+               std::exception);
 }
 
 TEST(RecipeRender, SplitIsPerSceneAndToolsTakeTurns) {

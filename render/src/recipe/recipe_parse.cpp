@@ -210,6 +210,7 @@ void read_sequence(MapReader c, SequenceSettings& s) {
   s.mount = read_mount(c.map("mount"), s.mount);
   s.vibration_mm = c.number("vibration_mm", s.vibration_mm, 0.0, 20.0);
   s.vibration_deg = c.number("vibration_deg", s.vibration_deg, 0.0, 10.0);
+  s.drilling_vibration_factor = c.number("drilling_vibration_factor", s.drilling_vibration_factor, 0.0, 10.0);
   s.approach_mm = c.range("approach_mm", s.approach_mm, 0.0, 5000.0);
   s.penetration = c.range("penetration", s.penetration, 0.0, 2.0);
   s.drilling_share = c.number("drilling_share", s.drilling_share, 0.0, 1.0);

@@ -110,7 +110,7 @@ SampledFrame sample_sequence_frame(const Recipe& recipe, const RecipeInputs& inp
       rig * plan.camera_from_model * Eigen::AngleAxisd(spin * M_PI / 180.0, Eigen::Vector3d::UnitZ());
 
   // The camera shakes on its mount, harder while drilling.
-  const double shake = 1.0 + 2.0 * (drilling > 0.0 ? 1.0 : 0.0);
+  const double shake = drilling > 0.0 ? s.drilling_vibration_factor : 1.0;
   Eigen::Vector3d rot, trans;
   for (int axis = 0; axis < 3; ++axis) {
     rot[axis] = std::sin(2 * M_PI * plan.vib_freq_hz[0][axis] * seconds + plan.vib_phase[0][axis]) +

@@ -116,6 +116,7 @@ struct SequenceSettings {
   ToolMount mount;
   double vibration_mm = 0.4;   // amplitude of the camera's shake on the tool
   double vibration_deg = 0.3;
+  double drilling_vibration_factor = 3.0;  // the shake's amplitude while drilling, × the above
   Range approach_mm{500.0, 900.0};  // how far the tip starts from the timber
   Range penetration{0.6, 1.1};      // final depth in the timber, × tool length (≥ 1: fully in)
   double drilling_share = 0.4;      // last part of the frames spent drilling
