@@ -25,7 +25,7 @@ std::string sequence_recipe_text(const SequenceSet& set) {
   for (const auto& id : bench_tools()) tools += (tools.empty() ? "" : ", ") + id;
   const std::string size = set.width ? fmt::format("  size: [{}, {}]\n", *set.width, *set.height) : "";
   const std::string data = set.real_data.string();
-  // Vibration of ±1 mm / ±0.5° (tripled while drilling, as the recipe does); up to 60 % of the
+  // Vibration of ±1 mm / ±0.5° (× drilling_shake while drilling); up to 60 % of the
   // bit in the wood; the environment drifts and flickers and strip lights hang above (lighting
   // and background change as the tool moves).
   return fmt::format(
@@ -60,6 +60,7 @@ std::string sequence_recipe_text(const SequenceSet& set) {
       "  mount: {{chuck_mm: [0, 75, 25], axis_pitch_deg: 13, jitter_mm: 2, jitter_deg: 0.7}}\n"
       "  vibration_mm: 1\n"
       "  vibration_deg: 0.5\n"
+      "  drilling_vibration_factor: {shake}\n"
       "  approach_mm: [500, 900]\n"
       "  penetration: [0.2, 0.6]\n"
       "  drilling_share: 0.4\n"
@@ -67,12 +68,12 @@ std::string sequence_recipe_text(const SequenceSet& set) {
       "  clutter_boxes: 6\n",
       fmt::arg("count", set.frames * static_cast<int>(bench_tools().size())), fmt::arg("tools", tools),
       fmt::arg("data", data), fmt::arg("size", size), fmt::arg("spp", set.samples_per_pixel),
-      fmt::arg("frames", set.frames));
+      fmt::arg("frames", set.frames), fmt::arg("shake", set.drilling_shake));
 }
 
 std::string set_folder_name(const SequenceSet& set) {
-  return fmt::format("seq_{}x{}_{}f_{}spp", set.width.value_or(1280), set.height.value_or(720), set.frames,
-                     set.samples_per_pixel);
+  return fmt::format("seq_{}x{}_{}f_{}spp_shake{}", set.width.value_or(1280), set.height.value_or(720), set.frames,
+                     set.samples_per_pixel, set.drilling_shake);
 }
 
 namespace {

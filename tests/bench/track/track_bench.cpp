@@ -5,7 +5,8 @@
 // starts the tracker from the ground truth of the first frame perturbed by 5 mm and 5°, tracks
 // every frame on one thread and reports the paper's errors beside TTool's published figures.
 //
-//   ttool_track_bench            # 5 tools x 300 frames at 1280x720
+//   ttool_track_bench            # 5 tools x 300 frames at 1280x720, the shake throughout
+//   ttool_track_bench --drilling-shake 3   # the recipe's default: the shake tripled while drilling
 //   ttool_track_bench --quick    # 2 tools x 60 frames at 640x360, a smoke run
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -196,6 +197,12 @@ int run(int argc, char** argv) {
   app.add_option("--frames", frames, "Frames per sequence (default 300, --quick 60)")->check(CLI::Range(2, 10000));
   app.add_option("--size", size, "Output size WxH (default the full 1280x720; --quick 640x360)");
   app.add_option("--spp", spp, "Samples per pixel of the render")->capture_default_str()->check(CLI::Range(1, 1024));
+  double drilling_shake = 1.0;
+  app.add_option("--drilling-shake", drilling_shake,
+                 "The shake while drilling, x the +-1 mm / +-0.5 deg of the approach (1: the issue's set-up; 3: the recipe's "
+                 "default)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 10.0));
   app.add_option("--seed", seed, "Seed of the initial-pose perturbations")->capture_default_str();
   app.add_option("--cache", cache, "Folder for the tool library and the rendered sets")->capture_default_str();
   app.add_option("--dataset", dataset, "Track an existing `ttool render` output of a sequence recipe instead");
@@ -218,6 +225,7 @@ int run(int argc, char** argv) {
   bench::SequenceSet set;
   set.frames = frames > 0 ? frames : quick ? 60 : 300;
   set.samples_per_pixel = spp;
+  set.drilling_shake = drilling_shake;
   set.real_data = real;
   if (!size.empty() || quick) {
     int w = 640, h = 360;
