@@ -83,7 +83,7 @@ struct TrackerConfig {
   // previous frame's pose (TTool's behaviour), 1 at the mount pose once there is one, between
   // them in proportion. A power tool shakes faster than the frame rate, so each frame is a fresh
   // draw around the mount pose, which is nearer to it on average than the previous draw is
-  // (benchmark, tip / base: 3.03 / 3.28 mm -> 2.58 / 2.77 mm, docs/benchmarks.md). Set 0 for a camera that
+  // (benchmark, tip / base: 3.03 / 3.28 mm -> 2.43 / 2.86 mm, docs/benchmarks.md). Set 0 for a camera that
   // is not fixed to the tool.
   double mount_prediction = 1.0;
 
