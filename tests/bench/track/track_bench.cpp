@@ -90,7 +90,9 @@ SequenceStart sequence_start(const bench::Sequence& sequence, const ToolLibrary&
   const double distance = start.model.view_distance_for((start.pose * start.model.centre_mm).norm());
   if (library_views || std::abs(distance - start.model.sphere_radius_mm) <= 0.1 * distance) return start;
   track::ViewpointModelOptions options;
-  options.sphere_subdivisions = 4;
+  options.sphere_subdivisions = 0;
+  while (track::geodesic_view_count(options.sphere_subdivisions) < static_cast<int>(start.model.views.size()))
+    ++options.sphere_subdivisions;  // as many views as the library's model
   options.points_per_view = start.model.points_per_view;
   options.image_size = start.model.image_size;
   options.depth_offset_stride_mm = start.model.depth_offset_stride_mm;
