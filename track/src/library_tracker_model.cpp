@@ -17,22 +17,26 @@ std::filesystem::path tracker_model_path(const ToolLibrary& library, const std::
   return library.tool_dir(id) / kTrackerModelFile;
 }
 
-ViewpointModel prepare_tracker_model(const ToolLibrary& library, const std::string& id, const ViewpointModelOptions& options) {
+ViewpointModel build_tracker_model(const ToolLibrary& library, const std::string& id, const ViewpointModelOptions& options) {
   ToolEntry entry;
   TriangleMesh mesh;
-  std::filesystem::path model_file;
   {
     const FileLock lock(library.root() / ".lock", FileLock::Mode::shared);
     entry = library.get(id);
-    model_file = library.model_path(id);
-    mesh = read_mesh(model_file);
+    mesh = read_mesh(library.model_path(id));
   }
   ViewpointModel model = build_viewpoint_model(mesh, options);
   model.model_sha256 = entry.model_sha256;
+  return model;
+}
+
+ViewpointModel prepare_tracker_model(const ToolLibrary& library, const std::string& id, const ViewpointModelOptions& options) {
+  ViewpointModel model = build_tracker_model(library, id, options);
+  const std::filesystem::path model_file = library.model_path(id);
   // ToolLibrary's own readers take the lock too, so under it only files are read directly.
   const FileLock lock(library.root() / ".lock", FileLock::Mode::exclusive);
   // The model may have been replaced while the views were built.
-  if (!std::filesystem::exists(model_file) || sha256_file_hex(model_file) != entry.model_sha256)
+  if (!std::filesystem::exists(model_file) || sha256_file_hex(model_file) != model.model_sha256)
     throw Error("Tool " + id + " in " + library.root().string() + " changed while its tracker model was built; run prepare-tracker again.");
   write_tracker_model(model, tracker_model_path(library, id));
   return model;

@@ -28,7 +28,6 @@
 #include "ttool/core/atomic_file.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/core/library.hpp"
-#include "ttool/core/mesh_io.hpp"
 #include "ttool/track/library_tracker_model.hpp"
 #include "ttool/track/tracker.hpp"
 
@@ -98,7 +97,7 @@ SequenceStart sequence_start(const bench::Sequence& sequence, const ToolLibrary&
   options.depth_offset_stride_mm = start.model.depth_offset_stride_mm;
   options.sphere_radius_mm = distance;
   const auto t0 = std::chrono::steady_clock::now();
-  start.model = track::build_viewpoint_model(read_mesh(library.model_path(sequence.tool_id)), options);
+  start.model = track::build_tracker_model(library, sequence.tool_id, options);
   std::fprintf(stderr, "built the views of %s at %.0f mm in %.1f s\n", sequence.tool_id.c_str(), distance,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return start;

@@ -12,7 +12,12 @@ inline constexpr const char* kTrackerModelFile = "tracker_model.bin";
 
 std::filesystem::path tracker_model_path(const ToolLibrary& library, const std::string& id);
 
-// Builds the model from the tool's mesh, records the mesh's sha256 in it and writes it atomically
+// Builds the model from the tool's mesh and records the mesh's sha256 in it, without writing it
+// (a model for another rig, kept in memory). Throws ttool::Error for an unknown id.
+ViewpointModel build_tracker_model(const ToolLibrary& library, const std::string& id,
+                                   const ViewpointModelOptions& options = {});
+
+// Builds the model as build_tracker_model does and writes it atomically
 // under the library's exclusive lock. Throws ttool::Error for an unknown id.
 ViewpointModel prepare_tracker_model(const ToolLibrary& library, const std::string& id,
                                      const ViewpointModelOptions& options = {});
