@@ -54,10 +54,11 @@ std::vector<Pose> shaken_truths() {
   return truths;
 }
 
-const std::vector<cv::Mat>& shaken_frames(const std::vector<Pose>& truths) {
-  static const std::vector<cv::Mat> frames = [&] {
+// Rendered once per process, one frame per shaken_truths() pose.
+const std::vector<cv::Mat>& shaken_frames() {
+  static const std::vector<cv::Mat> frames = [] {
     std::vector<cv::Mat> out;
-    for (const Pose& truth : truths) out.push_back(test::render_tool_frame(truth, camera()));
+    for (const Pose& truth : shaken_truths()) out.push_back(test::render_tool_frame(truth, camera()));
     return out;
   }();
   return frames;
@@ -90,7 +91,7 @@ track::TrackerConfig partial_refiner() {
 Following follow(double mount_prediction, const std::vector<Pose>& truths, track::TrackerConfig config) {
   config.mount_prediction = mount_prediction;
   track::Tracker tracker(test::spade_bit_model(), camera(), test::perturbed(truths.front(), 2.0, 2.0, 5), config);
-  const std::vector<cv::Mat>& frames = shaken_frames(truths);
+  const std::vector<cv::Mat>& frames = shaken_frames();
   Following f;
   for (int k = 0; k < kFrames; ++k) {
     const track::FrameResult r = tracker.process(frames[static_cast<std::size_t>(k)]);
