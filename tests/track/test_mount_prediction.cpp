@@ -83,6 +83,7 @@ double tip_plus_base(const Pose& a, const Pose& b) {
 // (docs/benchmarks.md); a refiner that only goes part of the way shows what the start is worth.
 track::TrackerConfig partial_refiner() {
   track::TrackerConfig config;
+  config.mount_shake_weight = 0.0;  // the start alone (tests/track/test_mount_prior.cpp has the prior)
   config.segment_scales = {2};
   config.newton_steps_per_pass = 1;
   return config;
@@ -132,6 +133,7 @@ TEST(MountPrediction, AFreezeFrameHoldsTheMountPose) {
   // frame FREEZEs (the thresholds are the user's to set).
   track::TrackerConfig config;
   config.reset_below = 0.0;
+  config.mount_shake_weight = 0.0;  // the prediction alone
   const Following previous = follow(0.0, truths, config), mount = follow(1.0, truths, config);
   std::printf("[ metrics  ] blank frame: %s; from the mount, tip + base: last tracked %.3f mm, after the blank frame %.3f mm "
               "(without the mount prediction %.3f -> %.3f mm)\n",

@@ -1,6 +1,7 @@
-// Issue 7: the mount prior. The camera is fixed on the tool, so a translation along the bit's
+// Issue 7: the mount priors. The camera is fixed on the tool, so a translation along the bit's
 // axis that the lines cannot see must go back to the mount pose instead of staying wherever
-// noise left it; in the directions the lines do see, the prior must not move the pose.
+// noise left it; in the directions the lines do see, the prior must not move the pose. Both the
+// axial prior (mount_axial_weight) and the shake prior (mount_shake_weight) are held to that.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -49,10 +50,12 @@ Pose side_view() {
 // Model-frame offset of `a` from `b`.
 Eigen::Vector3d offset(const Pose& a, const Pose& b) { return b.linear().transpose() * (a.translation() - b.translation()); }
 
-Pose run_steps(const Camera& camera, const Pose& truth, Pose T, const TrackerConfig& config, const Pose* mount) {
+Pose run_steps(const Camera& camera, const Pose& truth, Pose T, const TrackerConfig& config, const Pose* mount,
+               const Pose* shake_centre = nullptr) {
   StepPrior prior;
   prior.prediction = T;
   prior.mount = mount;
+  prior.shake_centre = shake_centre;
   for (int i = 0; i < 20; ++i) newton_step(camera, side_lines(camera, truth, T), config, prior, T);
   return T;
 }
@@ -83,6 +86,35 @@ TEST(MountPrior, DoesNotPullWhatTheLinesSee) {
   config.mount_axial_weight = 200.0;
   const Pose T = run_steps(camera, truth, mount, config, &mount);
   EXPECT_LT(std::abs(offset(T, truth).x()), 0.01) << "the lines see x; the mount must not hold it";
+}
+
+// The shake prior holds all six degrees of freedom, in the camera's frame, with the default weights
+// (the camera's ±0.5° and ±1 mm): what no line sees goes back to the mount...
+TEST(ShakePrior, AnUnseenAxialOffsetGoesBackToTheMount) {
+  const Camera camera = test_camera();
+  const Pose truth = side_view();
+  Pose start = truth;
+  start.translation() += truth.linear() * Eigen::Vector3d(0.0, 0.0, 3.0);
+  TrackerConfig config;
+  config.tukey_cutoff_sigmas = 0.0;
+  ASSERT_GT(config.mount_shake_weight, 0.0) << "the shake prior is on by default";
+  const Pose T = run_steps(camera, truth, start, config, nullptr, &truth);
+  // Measured 0.046 mm after the 20 steps: each step's Tikhonov damping (2 px²/mm²) weighs as
+  // much as the prior (2 / (1 mm)²), so each takes back about half of what is left.
+  EXPECT_LT(offset(T, truth).norm(), 0.1) << "of the 3 mm along the axis, this much is left with the shake prior";
+}
+
+// ...and what the lines see is theirs: a mount 2 mm off across the axis moves the pose by the
+// ratio of the prior's weight to the lines' (measured 0.006 mm), not by the offset.
+TEST(ShakePrior, GivesWayToWhatTheLinesSee) {
+  const Camera camera = test_camera();
+  const Pose truth = side_view();
+  Pose mount = truth;
+  mount.translation() += truth.linear() * Eigen::Vector3d(2.0, 0.0, 0.0);
+  TrackerConfig config;
+  config.tukey_cutoff_sigmas = 0.0;
+  const Pose T = run_steps(camera, truth, mount, config, nullptr, &mount);
+  EXPECT_LT(std::abs(offset(T, truth).x()), 0.02) << "the lines see x; the shake prior must give way";
 }
 
 }  // namespace

@@ -37,6 +37,31 @@ void add_axial_hold(const Pose& reference, double weight, const Pose& T, Matrix6
   g(5) += weight * offset.z();
 }
 
+// The shake prior: S = T · T_mount⁻¹ is the camera's motion from the mount. A model-frame step θ
+// = (ω, v) moves it by the adjoint ξ = Ad_T θ = (R ω, t × R ω + R v), so to first order the cost
+// (s + Aθ)ᵀ Λ (s + Aθ), s = (log R_s, t_s), adds AᵀΛA to H and AᵀΛs to g.
+void add_shake_prior(const Pose& mount, const TrackerConfig& config, const Pose& T, Matrix6d& H, Vector6d& g) {
+  const Pose S = T * mount.inverse();
+  const Eigen::AngleAxisd turn(S.linear());
+  Vector6d s;
+  s << turn.angle() * turn.axis(), S.translation();
+  const Eigen::Matrix3d R = T.linear();
+  Eigen::Matrix3d t_hat;
+  t_hat << 0.0, -T.translation().z(), T.translation().y(), T.translation().z(), 0.0, -T.translation().x(),
+      -T.translation().y(), T.translation().x(), 0.0;
+  Matrix6d A = Matrix6d::Zero();
+  A.topLeftCorner<3, 3>() = R;
+  A.bottomLeftCorner<3, 3>() = t_hat * R;
+  A.bottomRightCorner<3, 3>() = R;
+  const double sigma_rad = config.mount_shake_deg * M_PI / 180.0;
+  Vector6d lambda;
+  lambda << Eigen::Vector3d::Constant(1.0 / (sigma_rad * sigma_rad)),
+      Eigen::Vector3d::Constant(1.0 / (config.mount_shake_mm * config.mount_shake_mm));
+  lambda *= config.mount_shake_weight;
+  H.noalias() += A.transpose() * lambda.asDiagonal() * A;
+  g.noalias() += A.transpose() * lambda.asDiagonal() * s;
+}
+
 }  // namespace
 
 bool is_tip_end_line(const Line& line) { return line.normal_model.z() > kTipEndCosine; }
@@ -78,6 +103,7 @@ int newton_step(const Camera& camera, const std::vector<Line>& lines, const Trac
   if (prior.partly_hidden && config.axial_hold_weight > 0.0)
     add_axial_hold(prior.prediction, config.axial_hold_weight, T, H, g);
   if (prior.mount != nullptr) add_axial_hold(*prior.mount, config.mount_axial_weight, T, H, g);
+  if (prior.shake_centre != nullptr) add_shake_prior(*prior.shake_centre, config, T, H, g);
   const Vector6d theta = -H.ldlt().solve(g);
   if (!theta.allFinite()) return 0;
   Eigen::Vector3d omega = theta.head<3>(), v = theta.tail<3>();

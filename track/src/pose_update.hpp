@@ -33,6 +33,9 @@ struct StepPrior {
   // The mount pose (the mean of the TRACK poses): the axial translation is held to it with
   // config.mount_axial_weight. Null until the tracker has one, or when the weight is 0.
   const Pose* mount = nullptr;
+  // The mount pose the camera shakes about (TrackerConfig::mount_shake_weight). Null until the
+  // tracker has one, while it acquires, or when the weight is 0.
+  const Pose* shake_centre = nullptr;
 };
 
 // A line of the tip end: its contour normal points along the tool axis (+z, the canonical frame),
@@ -46,7 +49,8 @@ double line_weight(const Line& line, const TrackerConfig& config, const StepPrio
 // One step on the lines' contour distributions in the model frame, T ← T · exp([ω, v]): minimises
 // Σ w_i ρ((d_i − μ_i) / σ_i) + θᵀΛθ + λ_axial (a + v_z)², with ρ Tukey's biweight, Λ the Tikhonov
 // damping of the step, a the axial offset of T from the prediction (only while partly hidden) and,
-// with a mount pose, + λ_mount (o + v_z)², o the axial offset of T from the mount.
+// with a mount pose, + λ_mount (o + v_z)², o the axial offset of T from the mount, and with a
+// shake centre, the shake prior on the camera's motion from it (TrackerConfig::mount_shake_weight).
 // A step that is not finite is not applied. Returns the number of lines that carried weight.
 int newton_step(const Camera& camera, const std::vector<Line>& lines, const TrackerConfig& config, const StepPrior& prior,
                 Pose& T);

@@ -41,6 +41,8 @@ void check_config(const TrackerConfig& c) {
   if (!(c.mount_axial_weight >= 0.0)) fail("mount_axial_weight must be >= 0 (0 switches the mount prior off)");
   if (!(c.mount_learning_rate > 0.0 && c.mount_learning_rate <= 1.0)) fail("mount_learning_rate must lie in (0, 1]");
   if (c.mount_warmup_frames < 0) fail("mount_warmup_frames must be >= 0");
+  if (!(c.mount_shake_weight >= 0.0)) fail("mount_shake_weight must be >= 0 (0 switches the shake prior off)");
+  if (!(c.mount_shake_deg > 0.0) || !(c.mount_shake_mm > 0.0)) fail("mount_shake_deg and mount_shake_mm must be positive");
   if (!(c.mount_prediction >= 0.0 && c.mount_prediction <= 1.0)) fail("mount_prediction must lie in [0, 1]");
   const int b = c.histogram_bins;
   if (b < 2 || b > 64 || (b & (b - 1)) != 0) fail("histogram_bins must be a power of two from 2 to 64");
@@ -94,7 +96,9 @@ struct Tracker::State {
   std::optional<Pose> mount;
   int tracked_since_outside_pose = 0;
 
-  bool keeps_mount() const { return config.mount_axial_weight > 0.0 || config.mount_prediction > 0.0; }
+  bool keeps_mount() const {
+    return config.mount_axial_weight > 0.0 || config.mount_prediction > 0.0 || config.mount_shake_weight > 0.0;
+  }
 
   void forget_mount() {
     mount.reset();
@@ -239,6 +243,7 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
   StepPrior prior;
   prior.prediction = refined;
   if (s.mount && s.config.mount_axial_weight > 0.0) prior.mount = &*s.mount;
+  if (s.mount && !s.acquiring && s.config.mount_shake_weight > 0.0) prior.shake_centre = &*s.mount;
   const int rounds = s.acquiring ? s.config.acquisition_rounds : 1;
   for (int round = 0; round < rounds; ++round) {
     for (int scale : s.config.segment_scales) {

@@ -86,6 +86,17 @@ struct TrackerConfig {
   // (benchmark, tip / base: 3.03 / 3.28 mm -> 2.43 / 2.86 mm, docs/benchmarks.md). Set 0 for a camera that
   // is not fixed to the tool.
   double mount_prediction = 1.0;
+  // The shake prior (issue 7). Once there is a mount pose, every tracked frame's steps also
+  // minimise mount_shake_weight · (|ω_s|² / σ_r² + |t_s|² / σ_t²), S = (ω_s, t_s) the motion of
+  // the camera from the mount pose (T = S · T_mount), σ_r = mount_shake_deg, σ_t = mount_shake_mm:
+  // the vibration of the camera on its tool, a turn about its own centre and a shift (the issue's
+  // ±0.5° and ±1 mm). It decides what the lines cannot (the tilt of a bit that shows only its front
+  // disc, the axial place of a bit whose tip is in the wood) and gives way where they can. 2
+  // measured best of 0.3, 1, 2, 3, 10 and 100 (docs/tracker.md, "The shake prior"). 0 switches it
+  // off; set it to 0 with mount_prediction for a camera that is not fixed to the tool.
+  double mount_shake_weight = 2.0;
+  double mount_shake_deg = 0.5;
+  double mount_shake_mm = 1.0;
 
   // Colour statistics: RGB histograms with this many bins per channel (a power of two), learnt
   // from pixels along the lines after each tracked frame.
