@@ -176,6 +176,13 @@ TEST_F(TrackCli, WrongToolCameraOrMissingModelGiveOneClearSentence) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("broken.yml"), std::string::npos) << r.output;
 
+  // A vibration of zero or less would make the shake prior infinitely stiff.
+  r = run_command(ttool_cmd("track --library " + lib() + " --tool twist_drill_bit_32_165 --camera " + (*dir_ / "camera_ok.yml").string() + common +
+                            " --shake-deg 0"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("--shake-deg"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--hand-held"), std::string::npos) << r.output;
+
   // A tool without a tracker model says how to make one.
   const std::string recipe = (ttool::test::source_dir() / "recipes/toolsets/ttool-paper.yaml").string();
   r = run_command(ttool_cmd("library add-parametric spade_drill_bit_25_150 --toolset " + recipe + " --triangles 4000 --no-tracker-model --library " + lib()));

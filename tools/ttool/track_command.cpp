@@ -38,6 +38,9 @@ struct TrackOptions {
   std::string export_ttool;
   double reset_below = track::TrackerConfig{}.reset_below;
   double freeze_below = track::TrackerConfig{}.freeze_below;
+  bool hand_held = false;
+  double shake_deg = track::TrackerConfig{}.mount_shake_deg;
+  double shake_mm = track::TrackerConfig{}.mount_shake_mm;
 };
 
 // BOP-style JSON ({"cam_R_m2c", "cam_t_m2c"} in mm, or a one-entry scene_gt list), ttool's own
@@ -124,6 +127,14 @@ int run_track(const TrackOptions& o) {
   track::TrackerConfig config;
   config.reset_below = o.reset_below;
   config.freeze_below = o.freeze_below;
+  if (!(o.shake_deg > 0.0) || !(o.shake_mm > 0.0))
+    throw Error("--shake-deg and --shake-mm must be positive (the camera's vibration on the tool); for a camera not fixed to the tool give --hand-held.");
+  config.mount_shake_deg = o.shake_deg;
+  config.mount_shake_mm = o.shake_mm;
+  if (o.hand_held) {  // no mount pose to start from or to hold to: TTool's behaviour
+    config.mount_prediction = 0.0;
+    config.mount_shake_weight = 0.0;
+  }
   track::Tracker tracker(std::move(*model), camera, initial, config);
 
   std::optional<track::OverlayWriter> overlay;
@@ -168,6 +179,10 @@ void register_track(CLI::App& app) {
   cmd->add_option("--export-ttool", options->export_ttool, "TTool pose file: per frame `frame: i`, `pose:` and the 4x4 in metres");
   cmd->add_option("--reset-below", options->reset_below, "RESET to the initial pose below this mean contour probability")->capture_default_str();
   cmd->add_option("--freeze-below", options->freeze_below, "FREEZE (keep the pose) below this mean contour probability")->capture_default_str();
+  cmd->add_flag("--hand-held", options->hand_held,
+                "The camera is not fixed to the tool: each frame starts from the last pose, with no mount pose to hold to");
+  cmd->add_option("--shake-deg", options->shake_deg, "The camera's vibration on the tool: its turn, degrees (the shake prior)")->capture_default_str();
+  cmd->add_option("--shake-mm", options->shake_mm, "The camera's vibration on the tool: its shift, mm (the shake prior)")->capture_default_str();
   on_run(cmd, [options] { return run_track(*options); });
 }
 
