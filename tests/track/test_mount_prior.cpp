@@ -47,6 +47,13 @@ Pose side_view() {
   return T;
 }
 
+// `pose` moved by `d` in its own model frame.
+Pose moved_in_model(const Pose& pose, const Eigen::Vector3d& d) {
+  Pose out = pose;
+  out.translation() += pose.linear() * d;
+  return out;
+}
+
 // Model-frame offset of `a` from `b`.
 Eigen::Vector3d offset(const Pose& a, const Pose& b) { return b.linear().transpose() * (a.translation() - b.translation()); }
 
@@ -63,8 +70,7 @@ Pose run_steps(const Camera& camera, const Pose& truth, Pose T, const TrackerCon
 TEST(MountPrior, AnUnseenAxialOffsetGoesBackToTheMount) {
   const Camera camera = test_camera();
   const Pose truth = side_view();
-  Pose start = truth;
-  start.translation() += truth.linear() * Eigen::Vector3d(0.0, 0.0, 3.0);  // 3 mm along the axis
+  const Pose start = moved_in_model(truth, Eigen::Vector3d(0.0, 0.0, 3.0));
   TrackerConfig config;
   config.tukey_cutoff_sigmas = 0.0;  // the lines are exact; the robust weights are not under test
   const Pose without = run_steps(camera, truth, start, config, nullptr);
@@ -79,8 +85,7 @@ TEST(MountPrior, DoesNotPullWhatTheLinesSee) {
   const Camera camera = test_camera();
   const Pose truth = side_view();
   // The mount is 2 mm off across the axis (x), which the lines see: they must win.
-  Pose mount = truth;
-  mount.translation() += truth.linear() * Eigen::Vector3d(2.0, 0.0, 0.0);
+  const Pose mount = moved_in_model(truth, Eigen::Vector3d(2.0, 0.0, 0.0));
   TrackerConfig config;
   config.tukey_cutoff_sigmas = 0.0;  // a 2 mm offset is 10 sigma: Tukey's cut would drop every line
   config.mount_axial_weight = 200.0;
@@ -93,8 +98,7 @@ TEST(MountPrior, DoesNotPullWhatTheLinesSee) {
 TEST(ShakePrior, AnUnseenAxialOffsetGoesBackToTheMount) {
   const Camera camera = test_camera();
   const Pose truth = side_view();
-  Pose start = truth;
-  start.translation() += truth.linear() * Eigen::Vector3d(0.0, 0.0, 3.0);
+  const Pose start = moved_in_model(truth, Eigen::Vector3d(0.0, 0.0, 3.0));
   TrackerConfig config;
   config.tukey_cutoff_sigmas = 0.0;
   ASSERT_GT(config.mount_shake_weight, 0.0) << "the shake prior is on by default";
@@ -109,8 +113,7 @@ TEST(ShakePrior, AnUnseenAxialOffsetGoesBackToTheMount) {
 TEST(ShakePrior, GivesWayToWhatTheLinesSee) {
   const Camera camera = test_camera();
   const Pose truth = side_view();
-  Pose mount = truth;
-  mount.translation() += truth.linear() * Eigen::Vector3d(2.0, 0.0, 0.0);
+  const Pose mount = moved_in_model(truth, Eigen::Vector3d(2.0, 0.0, 0.0));
   TrackerConfig config;
   config.tukey_cutoff_sigmas = 0.0;
   const Pose T = run_steps(camera, truth, mount, config, nullptr, &mount);
