@@ -110,6 +110,8 @@ void warn_if_views_are_far_from_the_camera(const track::ViewpointModel& model, c
 }
 
 int run_track(const TrackOptions& o) {
+  if (!(o.shake_deg > 0.0) || !(o.shake_mm > 0.0))
+    throw Error("--shake-deg and --shake-mm must be positive (the camera's vibration on the tool); for a camera not fixed to the tool give --hand-held.");
   const ToolLibrary library = ToolLibrary::open(o.library);
   if (o.tool.empty() && o.classifier.empty())
     throw Error("neither --tool nor --classifier is given; name the tool, or give a model of `ttool train` to classify the first frame.");
@@ -127,8 +129,6 @@ int run_track(const TrackOptions& o) {
   track::TrackerConfig config;
   config.reset_below = o.reset_below;
   config.freeze_below = o.freeze_below;
-  if (!(o.shake_deg > 0.0) || !(o.shake_mm > 0.0))
-    throw Error("--shake-deg and --shake-mm must be positive (the camera's vibration on the tool); for a camera not fixed to the tool give --hand-held.");
   config.mount_shake_deg = o.shake_deg;
   config.mount_shake_mm = o.shake_mm;
   if (o.hand_held) {  // no mount pose to start from or to hold to: TTool's behaviour
