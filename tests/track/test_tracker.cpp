@@ -52,6 +52,32 @@ TEST(Tracker, ConvergesFromAPerturbedPoseOnTheTtoolCamera) {
   EXPECT_LT(worst_axis, 1.0);
 }
 
+// Starts beyond the 5 mm / 5° of a user's rough pose: the lock-on's hypotheses (moved along the
+// axis, tilted, shifted) reach the truth from more of them than the given start alone.
+TEST(Tracker, TheLockOnsHypothesesReachTheTruthFromFartherStarts) {
+  const Pose truth = test::ground_truth_pose();
+  const int trials = 10;
+  int locked_alone = 0, locked_with_hypotheses = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Pose start = test::perturbed(truth, 10.0, 8.0, 300 + static_cast<unsigned>(trial));
+    for (const int hypotheses : {1, track::TrackerConfig{}.acquisition_hypotheses}) {
+      track::TrackerConfig config;
+      config.acquisition_hypotheses = hypotheses;
+      track::Tracker tracker(test::spade_bit_model(), test::tracking_camera(), start, config);
+      const auto r = run(tracker, test::clean_frame(), 10);
+      const auto e = test::pose_error(r.pose, truth);
+      const bool locked = r.status == TrackStatus::track && e.tip_mm < 2.0 && e.base_mm < 2.0 && e.axis_deg < 2.0;
+      std::printf("[ metrics  ] trial %d, %2d hypotheses: tip %.2f mm, base %.2f mm, axis %.2f deg, score %.3f%s\n", trial,
+                  hypotheses, e.tip_mm, e.base_mm, e.axis_deg, r.score, locked ? "" : "  (not locked)");
+      (hypotheses == 1 ? locked_alone : locked_with_hypotheses) += locked;
+    }
+  }
+  std::printf("[ metrics  ] locked on within 10 frames from starts 10 mm / 8 deg off: %d of %d alone, %d of %d with the hypotheses\n",
+              locked_alone, trials, locked_with_hypotheses, trials);
+  EXPECT_GE(locked_with_hypotheses, 9);
+  EXPECT_GT(locked_with_hypotheses, locked_alone);
+}
+
 TEST(Tracker, FullOcclusionFreezesOrResetsNearTheLastGoodPoseAndRecovers) {
   const Pose truth = test::ground_truth_pose();
   track::Tracker tracker(test::spade_bit_model(), test::tracking_camera(), test::perturbed(truth, 3.0, 3.0, 7));
@@ -154,13 +180,17 @@ TEST(Tracker, RejectsFramesOfTheWrongSizeOrType) {
   track::TrackerConfig bad;
   bad.freeze_below = 0.001;  // below reset_below
   EXPECT_THROW(track::Tracker(test::spade_bit_model(), test::tracking_camera(), test::ground_truth_pose(), bad), Error);
-  // The occlusion settings are checked too.
-  for (int which = 0; which < 4; ++which) {
+  // The occlusion and lock-on settings are checked too.
+  for (int which = 0; which < 8; ++which) {
     track::TrackerConfig c;
     if (which == 0) c.line_probability_min = 1.0;
     if (which == 1) c.tukey_cutoff_sigmas = -1.0;
     if (which == 2) c.partly_hidden_below = 1.5;
     if (which == 3) c.axial_hold_weight = -1.0;
+    if (which == 4) c.acquisition_hypotheses = 0;
+    if (which == 5) c.acquisition_generations = 0;
+    if (which == 6) c.acquisition_offset_deg = -1.0;
+    if (which == 7) c.acquisition_offset_mm = -1.0;
     EXPECT_THROW(track::Tracker(test::spade_bit_model(), test::tracking_camera(), test::ground_truth_pose(), c), Error) << which;
   }
 }

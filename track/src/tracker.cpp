@@ -49,6 +49,10 @@ void check_config(const TrackerConfig& c) {
   if (!(c.learning_rate_foreground >= 0.0 && c.learning_rate_foreground <= 1.0) ||
       !(c.learning_rate_background >= 0.0 && c.learning_rate_background <= 1.0))
     fail("the learning rates must lie in [0, 1]");
+  if (c.acquisition_hypotheses < 1 || c.acquisition_hypotheses > 11) fail("acquisition_hypotheses must be 1 to 11");
+  if (c.acquisition_generations < 1 || c.acquisition_generations > 10) fail("acquisition_generations must be 1 to 10");
+  if (!(c.acquisition_offset_mm >= 0.0 && c.acquisition_offset_mm <= 100.0)) fail("acquisition_offset_mm must be 0 to 100");
+  if (!(c.acquisition_offset_deg >= 0.0 && c.acquisition_offset_deg <= 45.0)) fail("acquisition_offset_deg must be 0 to 45");
   if (!(c.histogram_line_length_px >= 1.0 && c.histogram_line_length_px <= 1000.0)) fail("histogram_line_length_px must be 1 to 1000");
 }
 
@@ -62,6 +66,14 @@ Pose blend(const Pose& a, const Pose& b, double t) {
   out.translation() = (1.0 - t) * a.translation() + t * b.translation();
   return out;
 }
+
+// The outcome of refining one frame from one start.
+struct Refinement {
+  Pose pose;
+  int lines = 0;
+  double score = 0.0;
+  double visible_share = 0.0;
+};
 
 }  // namespace
 
@@ -200,6 +212,96 @@ struct Tracker::State {
     }
   }
 
+  // Coarse to fine from `start`, `rounds` times at most: between rounds, while the colour
+  // statistics are not confirmed, they are relearnt at the refined pose.
+  Refinement refine(const cv::Mat& bgr, const Pose& start, StepPrior prior, int rounds) {
+    Refinement out;
+    out.pose = start;
+    prior.prediction = start;
+    for (int round = 0; round < rounds; ++round) {
+      for (int scale : config.segment_scales) {
+        const std::vector<Line> lines = make_lines(bgr, out.pose, scale);
+        prior.partly_hidden = visible_share(lines) < config.partly_hidden_below;
+        for (int step = 0; step < config.newton_steps_per_pass; ++step) newton_step(camera, lines, config, prior, out.pose);
+      }
+      score(bgr, out);
+      if (out.lines == 0 || out.score >= config.freeze_below || round + 1 == rounds) break;
+      // Statistics learnt at the rough pose mix tool and background; the refined pose is better.
+      if (!colours_confirmed) learn_colours(bgr, out.pose, true);
+    }
+    return out;
+  }
+
+  void score(const cv::Mat& bgr, Refinement& r) const {
+    const std::vector<Line> lines = make_lines(bgr, r.pose, config.segment_scales.back());
+    r.lines = static_cast<int>(lines.size());
+    r.score = mean_contour_probability(lines);
+    r.visible_share = visible_share(lines);
+  }
+
+  // The starts of the lock-on around `start` (TrackerConfig::acquisition_hypotheses): the pose
+  // itself, then moved along the tool axis, tilted about the tool's centre and shifted across
+  // the axis, the directions in which a camera looking down the bit sees a wrong start least.
+  std::vector<Pose> acquisition_starts(const Pose& start) const {
+    std::vector<Pose> starts{start};
+    const double mm = config.acquisition_offset_mm;
+    const double rad = config.acquisition_offset_deg * M_PI / 180.0;
+    std::vector<Pose> moves;
+    auto shift = [&](const Eigen::Vector3d& t) {
+      Pose move = Pose::Identity();
+      move.translation() = t;
+      moves.push_back(move);
+    };
+    auto tilt = [&](const Eigen::Vector3d& axis) {
+      Pose move = Pose::Identity();
+      move.linear() = Eigen::AngleAxisd(rad, axis).toRotationMatrix();
+      move.translation() = model.centre_mm - move.linear() * model.centre_mm;
+      moves.push_back(move);
+    };
+    for (double sign : {1.0, -1.0}) shift(sign * mm * Eigen::Vector3d::UnitZ());
+    for (double sign : {1.0, -1.0}) tilt(sign * Eigen::Vector3d::UnitX());
+    for (double sign : {1.0, -1.0}) tilt(sign * Eigen::Vector3d::UnitY());
+    for (double sign : {1.0, -1.0}) shift(sign * mm * Eigen::Vector3d::UnitX());
+    for (double sign : {1.0, -1.0}) shift(sign * mm * Eigen::Vector3d::UnitY());
+    for (const Pose& move : moves) {
+      if (static_cast<int>(starts.size()) >= config.acquisition_hypotheses) break;
+      starts.push_back(start * move);  // moves in the model frame
+    }
+    return starts;
+  }
+
+  // Locks on from each start and keeps the one whose contour fits best, then searches again
+  // around it (TrackerConfig::acquisition_generations). Each start whose colour statistics are
+  // not yet confirmed learns its own, and is scored with statistics learnt at its refined pose:
+  // statistics learnt at a wrong pose would flatter it.
+  Refinement acquire(const cv::Mat& bgr, const Pose& start, const StepPrior& prior) {
+    if (config.acquisition_hypotheses < 2) return refine(bgr, start, prior, config.acquisition_rounds);
+    const ColorHistograms before = histograms;
+    std::optional<Refinement> best;
+    ColorHistograms best_histograms = before;
+    Pose centre = start;
+    for (int generation = 0; generation < config.acquisition_generations; ++generation) {
+      const std::vector<Pose> starts = acquisition_starts(centre);
+      for (std::size_t k = generation == 0 ? 0 : 1; k < starts.size(); ++k) {
+        histograms = before;
+        if (!colours_confirmed && (k > 0 || generation > 0)) learn_colours(bgr, starts[k], true);
+        Refinement r = refine(bgr, starts[k], prior, config.acquisition_rounds);
+        if (!colours_confirmed) {
+          learn_colours(bgr, r.pose, true);
+          score(bgr, r);
+        }
+        if (!best || r.score > best->score) {
+          best = r;
+          best_histograms = histograms;
+        }
+      }
+      if (best->pose.isApprox(centre, 0.0)) break;
+      centre = best->pose;
+    }
+    histograms = best_histograms;
+    return *best;
+  }
+
   void check_frame(const cv::Mat& bgr) const {
     if (bgr.empty() || bgr.type() != CV_8UC3)
       throw Error("Tracker frames must be 8-bit 3-channel BGR images; convert the frame before process().");
@@ -238,27 +340,17 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
     return result;
   }
 
-  Pose refined = s.pose;
-  if (s.mount && !s.acquiring && s.config.mount_prediction > 0.0) refined = blend(s.pose, *s.mount, s.config.mount_prediction);
+  Pose start = s.pose;
+  if (s.mount && !s.acquiring && s.config.mount_prediction > 0.0) start = blend(s.pose, *s.mount, s.config.mount_prediction);
   StepPrior prior;
-  prior.prediction = refined;
+  prior.prediction = start;
   if (s.mount && s.config.mount_axial_weight > 0.0) prior.mount = &*s.mount;
   if (s.mount && !s.acquiring && s.config.mount_shake_weight > 0.0) prior.shake_centre = &*s.mount;
-  const int rounds = s.acquiring ? s.config.acquisition_rounds : 1;
-  for (int round = 0; round < rounds; ++round) {
-    for (int scale : s.config.segment_scales) {
-      const std::vector<Line> lines = s.make_lines(bgr, refined, scale);
-      prior.partly_hidden = s.visible_share(lines) < s.config.partly_hidden_below;
-      for (int step = 0; step < s.config.newton_steps_per_pass; ++step) newton_step(s.camera, lines, s.config, prior, refined);
-    }
-    const std::vector<Line> final_lines = s.make_lines(bgr, refined, s.config.segment_scales.back());
-    result.lines = static_cast<int>(final_lines.size());
-    result.score = s.mean_contour_probability(final_lines);
-    result.visible_share = s.visible_share(final_lines);
-    if (result.lines == 0 || result.score >= s.config.freeze_below || round + 1 == rounds) break;
-    // Statistics learnt at the rough pose mix tool and background; the refined pose is better.
-    if (!s.colours_confirmed) s.learn_colours(bgr, refined, true);
-  }
+  const Refinement refinement = s.acquiring ? s.acquire(bgr, start, prior) : s.refine(bgr, start, prior, 1);
+  const Pose& refined = refinement.pose;
+  result.lines = refinement.lines;
+  result.score = refinement.score;
+  result.visible_share = refinement.visible_share;
 
   if (result.lines == 0) {
     result.status = TrackStatus::freeze;

@@ -213,6 +213,10 @@ int run(int argc, char** argv) {
   app.add_option("--set", settings, "Change a TrackerConfig field, NAME=VALUE (repeatable; segment_scales=6,4,2,1,1)");
   app.add_option("--per-frame", per_frame, "Also write every frame's errors, status, score and time to this CSV file");
   app.add_option("--real-data", real_data, "Real data folder (TTool's calibration, HDRIs, eval_results.csv)")->capture_default_str();
+  int track_first = 0;
+  app.add_option("--track-first", track_first,
+                 "Track only the first N frames of each sequence (a lock-on study on a set rendered longer)")
+      ->check(CLI::Range(1, 100000));
   bool restart_at_truth = false, library_views = false;
   app.add_flag("--library-views", library_views,
                "Track with the library's tracker models as they are, instead of views built at the distance of the rough "
@@ -254,7 +258,11 @@ int run(int argc, char** argv) {
   if (static_cast<int>(scenes.size()) > sequences) scenes.resize(static_cast<std::size_t>(sequences));
 
   std::vector<bench::Sequence> sequences_read;
-  for (const int scene : scenes) sequences_read.push_back(bench::read_sequence(data_dir, scene));
+  for (const int scene : scenes) {
+    sequences_read.push_back(bench::read_sequence(data_dir, scene));
+    auto& frames_read = sequences_read.back().frames;
+    if (track_first > 0 && static_cast<int>(frames_read.size()) > track_first) frames_read.resize(static_cast<std::size_t>(track_first));
+  }
   // Tracker models are built (on all cores) before any timing starts.
   std::vector<SequenceStart> starts;
   for (const auto& sequence : sequences_read) starts.push_back(sequence_start(sequence, library, seed, library_views));

@@ -30,6 +30,19 @@ struct TrackerConfig {
   // up to this many coarse-to-fine rounds on one frame, the colour statistics relearnt at the
   // refined pose between rounds, until the score reaches freeze_below. Once tracking, one round.
   int acquisition_rounds = 4;
+  // Locking on from several starts (docs/tracker.md, "Locking on"). A start 5 mm / 5° off can
+  // settle where the contour fits nearly as well, most often slid along the tool axis and tilted
+  // (a camera looking down the bit sees that least), and the colour statistics learnt there then
+  // hold it. So the lock-on refines from `acquisition_hypotheses` starts: the given pose, then the
+  // same moved by ± acquisition_offset_mm along the tool axis (model z), tilted by
+  // ± acquisition_offset_deg about the model's x and y axes through its centre, and shifted by
+  // ± acquisition_offset_mm along x and y; each learns its own colour statistics at its refined
+  // pose, and the best contour score wins. Then `acquisition_generations` − 1 more searches run
+  // around the winner. 1 hypothesis: the given start alone (TTool's behaviour).
+  int acquisition_hypotheses = 11;
+  double acquisition_offset_mm = 5.0;
+  double acquisition_offset_deg = 4.0;
+  int acquisition_generations = 3;
   // Correspondence lines: `distribution_length` candidate contour positions, each judged over a
   // window of `function_length` segments (so a line has function + distribution − 1 segments).
   int function_length = 8;
