@@ -50,6 +50,7 @@ void check_config(const TrackerConfig& c) {
       !(c.learning_rate_background >= 0.0 && c.learning_rate_background <= 1.0))
     fail("the learning rates must lie in [0, 1]");
   if (c.acquisition_hypotheses < 1 || c.acquisition_hypotheses > 11) fail("acquisition_hypotheses must be 1 to 11");
+  if (!(c.acquisition_margin >= 0.0 && c.acquisition_margin < 1.0)) fail("acquisition_margin must lie in [0, 1)");
   if (c.acquisition_generations < 1 || c.acquisition_generations > 10) fail("acquisition_generations must be 1 to 10");
   if (!(c.acquisition_offset_mm >= 0.0 && c.acquisition_offset_mm <= 100.0)) fail("acquisition_offset_mm must be 0 to 100");
   if (!(c.acquisition_offset_deg >= 0.0 && c.acquisition_offset_deg <= 45.0)) fail("acquisition_offset_deg must be 0 to 45");
@@ -290,7 +291,7 @@ struct Tracker::State {
           learn_colours(bgr, r.pose, true);
           score(bgr, r);
         }
-        if (!best || r.score > best->score) {
+        if (!best || r.score > best->score + config.acquisition_margin) {
           best = r;
           best_histograms = histograms;
         }

@@ -43,6 +43,7 @@ struct TrackerConfig {
   double acquisition_offset_mm = 5.0;
   double acquisition_offset_deg = 4.0;
   int acquisition_generations = 3;
+  double acquisition_margin = 0.05;
   // Correspondence lines: `distribution_length` candidate contour positions, each judged over a
   // window of `function_length` segments (so a line has function + distribution − 1 segments).
   int function_length = 8;
