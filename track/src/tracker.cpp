@@ -271,10 +271,10 @@ struct Tracker::State {
     return starts;
   }
 
-  // Locks on from each start and keeps the one whose contour fits best, then searches again
-  // around it (TrackerConfig::acquisition_generations). Each start whose colour statistics are
-  // not yet confirmed learns its own, and is scored with statistics learnt at its refined pose:
-  // statistics learnt at a wrong pose would flatter it.
+  // Locks on from each start and keeps the one whose contour fits best by acquisition_margin,
+  // then searches again around it (TrackerConfig::acquisition_generations). While the colour
+  // statistics are not confirmed, each start learns its own, and is scored with statistics
+  // learnt at its refined pose: statistics learnt at a wrong pose would flatter it.
   Refinement acquire(const cv::Mat& bgr, const Pose& start, const StepPrior& prior) {
     if (config.acquisition_hypotheses < 2) return refine(bgr, start, prior, config.acquisition_rounds);
     const ColorHistograms before = histograms;
@@ -287,13 +287,16 @@ struct Tracker::State {
         histograms = before;
         if (!colours_confirmed && (k > 0 || generation > 0)) learn_colours(bgr, starts[k], true);
         Refinement r = refine(bgr, starts[k], prior, config.acquisition_rounds);
+        const ColorHistograms refined_with = histograms;
         if (!colours_confirmed) {
           learn_colours(bgr, r.pose, true);
           score(bgr, r);
         }
         if (!best || r.score > best->score + config.acquisition_margin) {
           best = r;
-          best_histograms = histograms;
+          // The given start keeps the statistics it refined with: unless another start fits
+          // clearly better, the lock-on is the single-start one.
+          best_histograms = k == 0 && generation == 0 ? refined_with : histograms;
         }
       }
       if (best->pose.isApprox(centre, 0.0)) break;
