@@ -279,6 +279,7 @@ struct Tracker::State {
     if (config.acquisition_hypotheses < 2) return refine(bgr, start, prior, config.acquisition_rounds);
     const ColorHistograms before = histograms;
     std::optional<Refinement> best;
+    double best_score = 0.0;
     ColorHistograms best_histograms = before;
     Pose centre = start;
     for (int generation = 0; generation < config.acquisition_generations; ++generation) {
@@ -286,17 +287,20 @@ struct Tracker::State {
       for (std::size_t k = generation == 0 ? 0 : 1; k < starts.size(); ++k) {
         histograms = before;
         if (!colours_confirmed && (k > 0 || generation > 0)) learn_colours(bgr, starts[k], true);
-        Refinement r = refine(bgr, starts[k], prior, config.acquisition_rounds);
+        const Refinement as_refined = refine(bgr, starts[k], prior, config.acquisition_rounds);
         const ColorHistograms refined_with = histograms;
+        Refinement compared = as_refined;
         if (!colours_confirmed) {
-          learn_colours(bgr, r.pose, true);
-          score(bgr, r);
+          learn_colours(bgr, compared.pose, true);
+          score(bgr, compared);
         }
-        if (!best || r.score > best->score + config.acquisition_margin) {
-          best = r;
-          // The given start keeps the statistics it refined with: unless another start fits
-          // clearly better, the lock-on is the single-start one.
-          best_histograms = k == 0 && generation == 0 ? refined_with : histograms;
+        if (!best || compared.score > best_score + config.acquisition_margin) {
+          best_score = compared.score;
+          // The given start keeps what it refined with, statistics and score: unless another
+          // start fits clearly better, the lock-on is the single-start one.
+          const bool given = k == 0 && generation == 0;
+          best = given ? as_refined : compared;
+          best_histograms = given ? refined_with : histograms;
         }
       }
       if (best->pose.isApprox(centre, 0.0)) break;
