@@ -181,7 +181,7 @@ TEST(Tracker, RejectsFramesOfTheWrongSizeOrType) {
   bad.freeze_below = 0.001;  // below reset_below
   EXPECT_THROW(track::Tracker(test::spade_bit_model(), test::tracking_camera(), test::ground_truth_pose(), bad), Error);
   // The occlusion and lock-on settings are checked too.
-  for (int which = 0; which < 8; ++which) {
+  for (int which = 0; which < 9; ++which) {
     track::TrackerConfig c;
     if (which == 0) c.line_probability_min = 1.0;
     if (which == 1) c.tukey_cutoff_sigmas = -1.0;
@@ -191,6 +191,7 @@ TEST(Tracker, RejectsFramesOfTheWrongSizeOrType) {
     if (which == 5) c.acquisition_generations = 0;
     if (which == 6) c.acquisition_offset_deg = -1.0;
     if (which == 7) c.acquisition_offset_mm = -1.0;
+    if (which == 8) c.acquisition_margin = 1.0;
     EXPECT_THROW(track::Tracker(test::spade_bit_model(), test::tracking_camera(), test::ground_truth_pose(), c), Error) << which;
   }
 }

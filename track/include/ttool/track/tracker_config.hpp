@@ -37,8 +37,9 @@ struct TrackerConfig {
   // same moved by ± acquisition_offset_mm along the tool axis (model z), tilted by
   // ± acquisition_offset_deg about the model's x and y axes through its centre, and shifted by
   // ± acquisition_offset_mm along x and y; each learns its own colour statistics at its refined
-  // pose, and the best contour score wins. Then `acquisition_generations` − 1 more searches run
-  // around the winner. 1 hypothesis: the given start alone (TTool's behaviour).
+  // pose, and the best contour score wins, another start replacing the best only when it scores
+  // `acquisition_margin` higher. Then `acquisition_generations` − 1 more searches run around the
+  // winner. 1 hypothesis: the given start alone (TTool's behaviour).
   int acquisition_hypotheses = 11;
   double acquisition_offset_mm = 5.0;
   double acquisition_offset_deg = 4.0;
