@@ -339,10 +339,12 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
   FrameResult result;
   result.paused = s.paused;
   if (s.paused) {
-    const std::vector<Line> lines = s.make_lines(bgr, s.pose, s.config.segment_scales.back());
-    result.lines = static_cast<int>(lines.size());
-    result.score = s.mean_contour_probability(lines);
-    result.visible_share = s.visible_share(lines);
+    Refinement held;
+    held.pose = s.pose;
+    s.score(bgr, held);
+    result.lines = held.lines;
+    result.score = held.score;
+    result.visible_share = held.visible_share;
     result.status = TrackStatus::freeze;
     result.pose = s.pose;
     return result;

@@ -27,7 +27,7 @@ void apply_tracker_setting(track::TrackerConfig& config, const std::string& sett
       {"mount_axial_weight", &config.mount_axial_weight}, {"mount_learning_rate", &config.mount_learning_rate},
       {"mount_prediction", &config.mount_prediction}, {"mount_shake_weight", &config.mount_shake_weight},
       {"mount_shake_deg", &config.mount_shake_deg}, {"mount_shake_mm", &config.mount_shake_mm},
-            {"acquisition_offset_mm", &config.acquisition_offset_mm}, {"acquisition_offset_deg", &config.acquisition_offset_deg},
+      {"acquisition_offset_mm", &config.acquisition_offset_mm}, {"acquisition_offset_deg", &config.acquisition_offset_deg},
       {"acquisition_margin", &config.acquisition_margin}};
   const std::map<std::string, int*> integers = {
       {"newton_steps_per_pass", &config.newton_steps_per_pass}, {"acquisition_rounds", &config.acquisition_rounds},
