@@ -9,6 +9,8 @@
 #include <random>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "synthetic_scene.hpp"
 #include "ttool/track/tracker.hpp"
 
@@ -145,6 +147,95 @@ TEST(MountPrediction, AFreezeFrameHoldsTheMountPose) {
   // Measured 0.99 mm against 1.77 mm: the mean of 20 tracked draws still carries their errors.
   EXPECT_LT(mount.blank_from_mount_mm, 1.2);
   EXPECT_LT(mount.blank_from_mount_mm, 0.7 * mount.last_from_mount_mm);
+}
+
+// The tool at the mount, shaken by a turn of 0.4° and a shift of 0.8 mm, with a grey plate over
+// the image below row `plate_from_row` (the near part of the bit): the lines there see neither
+// the tool nor the background they learnt, so the frame scores below freeze_below, while the far
+// end still shows where the bit went.
+struct PlatedFrame {
+  cv::Mat bgr;
+  Pose truth;
+};
+
+const PlatedFrame& plated_frame() {
+  static const PlatedFrame frame = [] {
+    Pose shake = Pose::Identity();
+    shake.linear() = Eigen::AngleAxisd(0.4 * M_PI / 180.0, Eigen::Vector3d(1.0, 1.0, 0.0).normalized()).toRotationMatrix();
+    shake.translation() = Eigen::Vector3d(0.0, 0.8, 0.0);
+    PlatedFrame out;
+    out.truth = shake * mount_pose();
+    out.bgr = test::render_tool_frame(out.truth, camera());
+    // The plate's edge: 30 % of the way from the far end's image row to the near end's.
+    const auto far = camera().project(out.truth * Eigen::Vector3d(0.0, 0.0, 95.0));
+    const auto near = camera().project(out.truth * Eigen::Vector3d(0.0, 0.0, 0.0));
+    const int row = static_cast<int>(far->y() + 0.1 * (near->y() - far->y()));
+    cv::rectangle(out.bgr, cv::Point(0, row), cv::Point(out.bgr.cols - 1, out.bgr.rows - 1), cv::Scalar(128, 128, 128), cv::FILLED);
+    return out;
+  }();
+  return frame;
+}
+
+// After the shaken sequence: the plated frame, then the plated frame after a blank one.
+struct Plated {
+  track::FrameResult plated, blank, after_blank;
+  double mount_error_mm = 0.0;  // the tracker's mount pose against the plated frame's truth (tip + base)
+};
+
+Plated track_then_plate(const track::TrackerConfig& config) {
+  const std::vector<Pose> truths = shaken_truths();
+  track::Tracker tracker(test::spade_bit_model(), camera(), test::perturbed(truths.front(), 2.0, 2.0, 5), config);
+  for (const cv::Mat& frame : shaken_frames()) tracker.process(frame);
+  Plated p;
+  // With no line to move it, a FREEZE frame leaves the pose at the mount: that pose is the mount's.
+  const cv::Mat blank(camera().height(), camera().width(), CV_8UC3, cv::Scalar(128, 128, 128));
+  p.plated = tracker.process(plated_frame().bgr);
+  p.blank = tracker.process(blank);
+  p.after_blank = tracker.process(plated_frame().bgr);
+  return p;
+}
+
+// A FREEZE frame whose visible part still shows the contour reports the mount moved by those lines
+// within the vibration (TrackerConfig::freeze_shake_bound): nearer the truth than the mount.
+TEST(MountPrediction, AFreezeFrameFollowsTheLinesThatStillSeeTheToolWithinTheShake) {
+  track::TrackerConfig config;
+  config.reset_below = 0.0;   // the blank frame FREEZEs at the mount pose
+  config.freeze_below = 0.5;  // and so does the plated frame, a third of whose lines see the tool
+  const Plated moved = track_then_plate(config);
+  config.freeze_shake_bound = 0.0;
+  const Plated held = track_then_plate(config);
+  const Pose& truth = plated_frame().truth;
+  const double moved_mm = tip_plus_base(moved.plated.pose, truth), held_mm = tip_plus_base(held.plated.pose, truth);
+  std::printf("[ metrics  ] plated frame: %s, score %.3f, %d lines, visible share %.2f; tip + base from the truth: %.3f mm "
+              "(holding the mount: %.3f mm)\n",
+              std::string(track::to_string(moved.plated.status)).c_str(), moved.plated.score, moved.plated.lines,
+              moved.plated.visible_share, moved_mm, held_mm);
+  ASSERT_EQ(moved.plated.status, track::TrackStatus::freeze);
+  ASSERT_EQ(held.plated.status, track::TrackStatus::freeze);
+  ASSERT_EQ(held.blank.status, track::TrackStatus::freeze);
+  EXPECT_NEAR(tip_plus_base(held.plated.pose, held.blank.pose), 0.0, 1e-9) << "with the bound at 0 a FREEZE frame holds the mount";
+  EXPECT_LT(moved_mm, 0.7 * held_mm);
+}
+
+// A RESET frame reports the user's initial pose, but the mount survives it: the lock-on on the next
+// frame starts from the mount (TrackerConfig::reset_keeps_mount) instead of from T_i.
+TEST(MountPrediction, ARESETKeepsTheMountForTheFramesAfterIt) {
+  track::TrackerConfig config;
+  config.reset_below = 0.05;  // the blank frame, whose lines score the contour prior (0.01), RESETs
+  const Plated kept = track_then_plate(config);
+  config.reset_keeps_mount = 0;
+  const Plated forgotten = track_then_plate(config);
+  const Pose initial = test::perturbed(shaken_truths().front(), 2.0, 2.0, 5);
+  const Pose& truth = plated_frame().truth;
+  std::printf("[ metrics  ] blank frame %s; the plated frame after it: %s, tip + base from the truth %.3f mm (mount "
+              "forgotten: %s, %.3f mm; T_i is %.3f mm off)\n",
+              std::string(track::to_string(kept.blank.status)).c_str(), std::string(track::to_string(kept.after_blank.status)).c_str(),
+              tip_plus_base(kept.after_blank.pose, truth), std::string(track::to_string(forgotten.after_blank.status)).c_str(),
+              tip_plus_base(forgotten.after_blank.pose, truth), tip_plus_base(initial, truth));
+  ASSERT_EQ(kept.blank.status, track::TrackStatus::reset);
+  EXPECT_NEAR(tip_plus_base(kept.blank.pose, initial), 0.0, 1e-9) << "RESET reports T_i";
+  EXPECT_LT(tip_plus_base(kept.after_blank.pose, truth), 0.5 * tip_plus_base(forgotten.after_blank.pose, truth));
+  EXPECT_LT(tip_plus_base(kept.after_blank.pose, truth), 2.0);
 }
 
 }  // namespace

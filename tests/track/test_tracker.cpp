@@ -180,8 +180,8 @@ TEST(Tracker, RejectsFramesOfTheWrongSizeOrType) {
   track::TrackerConfig bad;
   bad.freeze_below = 0.001;  // below reset_below
   EXPECT_THROW(track::Tracker(test::spade_bit_model(), test::tracking_camera(), test::ground_truth_pose(), bad), Error);
-  // The occlusion and lock-on settings are checked too.
-  for (int which = 0; which < 9; ++which) {
+  // The occlusion, lock-on and status settings are checked too.
+  for (int which = 0; which < 11; ++which) {
     track::TrackerConfig c;
     if (which == 0) c.line_probability_min = 1.0;
     if (which == 1) c.tukey_cutoff_sigmas = -1.0;
@@ -192,6 +192,8 @@ TEST(Tracker, RejectsFramesOfTheWrongSizeOrType) {
     if (which == 6) c.acquisition_offset_deg = -1.0;
     if (which == 7) c.acquisition_offset_mm = -1.0;
     if (which == 8) c.acquisition_margin = 1.0;
+    if (which == 9) c.freeze_shake_bound = -1.0;
+    if (which == 10) c.reset_keeps_mount = 2;
     EXPECT_THROW(track::Tracker(test::spade_bit_model(), test::tracking_camera(), test::ground_truth_pose(), c), Error) << which;
   }
 }

@@ -44,6 +44,8 @@ void check_config(const TrackerConfig& c) {
   if (!(c.mount_shake_weight >= 0.0)) fail("mount_shake_weight must be >= 0 (0 switches the shake prior off)");
   if (!(c.mount_shake_deg > 0.0) || !(c.mount_shake_mm > 0.0)) fail("mount_shake_deg and mount_shake_mm must be positive");
   if (!(c.mount_prediction >= 0.0 && c.mount_prediction <= 1.0)) fail("mount_prediction must lie in [0, 1]");
+  if (!(c.freeze_shake_bound >= 0.0)) fail("freeze_shake_bound must be >= 0 (0: a FREEZE frame holds the mount pose)");
+  if (c.reset_keeps_mount != 0 && c.reset_keeps_mount != 1) fail("reset_keeps_mount must be 0 or 1");
   const int b = c.histogram_bins;
   if (b < 2 || b > 64 || (b & (b - 1)) != 0) fail("histogram_bins must be a power of two from 2 to 64");
   if (!(c.learning_rate_foreground >= 0.0 && c.learning_rate_foreground <= 1.0) ||
@@ -129,6 +131,16 @@ struct Tracker::State {
     const int averaged = tracked_since_outside_pose - config.mount_warmup_frames;
     const double rate = std::max(config.mount_learning_rate, 1.0 / averaged);
     mount = blend(*mount, tracked, rate);
+  }
+
+  // True when the camera's motion from `mount` to `T` is within TrackerConfig::freeze_shake_bound
+  // shake σ, in both its turn and its shift.
+  bool within_shake(const Pose& T, const Pose& mount) const {
+    const double bound = config.freeze_shake_bound;
+    if (!(bound > 0.0)) return false;
+    const Pose motion = T * mount.inverse();
+    const double turn_deg = Eigen::AngleAxisd(motion.linear()).angle() * 180.0 / M_PI;
+    return turn_deg <= bound * config.mount_shake_deg && motion.translation().norm() <= bound * config.mount_shake_mm;
   }
 
   const View& view_for(const Pose& T) const {
@@ -350,12 +362,14 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
     return result;
   }
 
+  // A mount pose while acquiring is one a RESET kept (TrackerConfig::reset_keeps_mount): the lock-on
+  // starts from it, under the shake prior, as tracking does.
   Pose start = s.pose;
-  if (s.mount && !s.acquiring && s.config.mount_prediction > 0.0) start = blend(s.pose, *s.mount, s.config.mount_prediction);
+  if (s.mount && s.config.mount_prediction > 0.0) start = blend(s.pose, *s.mount, s.config.mount_prediction);
   StepPrior prior;
   prior.prediction = start;
   if (s.mount && s.config.mount_axial_weight > 0.0) prior.mount = &*s.mount;
-  if (s.mount && !s.acquiring && s.config.mount_shake_weight > 0.0) prior.shake_centre = &*s.mount;
+  if (s.mount && s.config.mount_shake_weight > 0.0) prior.shake_centre = &*s.mount;
   const Refinement refinement = s.acquiring ? s.acquire(bgr, start, prior) : s.refine(bgr, start, prior, 1);
   const Pose& refined = refinement.pose;
   result.lines = refinement.lines;
@@ -368,12 +382,14 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
     result.status = TrackStatus::reset;
     s.pose = s.initial_pose;
     s.acquiring = true;
-    s.forget_mount();
+    if (s.config.reset_keeps_mount == 0) s.forget_mount();
   } else if (result.score < s.config.freeze_below) {
     result.status = TrackStatus::freeze;
     // The refined pose is not trusted, but the mount still is: the bit has moved on its mount
-    // since the last good frame, and the mount pose is the best guess of where it is now.
+    // since the last good frame, and the mount pose is the best guess of where it is now, unless
+    // the lines that still see the contour moved it within the vibration.
     if (s.mount && s.config.mount_prediction > 0.0) s.pose = blend(s.pose, *s.mount, s.config.mount_prediction);
+    if (prior.shake_centre != nullptr && s.within_shake(refined, *prior.shake_centre)) s.pose = refined;
   } else {
     result.status = TrackStatus::track;
     s.pose = refined;

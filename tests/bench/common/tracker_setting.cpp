@@ -28,13 +28,13 @@ void apply_tracker_setting(track::TrackerConfig& config, const std::string& sett
       {"mount_prediction", &config.mount_prediction}, {"mount_shake_weight", &config.mount_shake_weight},
       {"mount_shake_deg", &config.mount_shake_deg}, {"mount_shake_mm", &config.mount_shake_mm},
       {"acquisition_offset_mm", &config.acquisition_offset_mm}, {"acquisition_offset_deg", &config.acquisition_offset_deg},
-      {"acquisition_margin", &config.acquisition_margin}};
+      {"acquisition_margin", &config.acquisition_margin}, {"freeze_shake_bound", &config.freeze_shake_bound}};
   const std::map<std::string, int*> integers = {
       {"newton_steps_per_pass", &config.newton_steps_per_pass}, {"acquisition_rounds", &config.acquisition_rounds},
       {"function_length", &config.function_length}, {"distribution_length", &config.distribution_length},
       {"histogram_bins", &config.histogram_bins}, {"mount_warmup_frames", &config.mount_warmup_frames},
       {"acquisition_hypotheses", &config.acquisition_hypotheses},
-      {"acquisition_generations", &config.acquisition_generations}};
+      {"acquisition_generations", &config.acquisition_generations}, {"reset_keeps_mount", &config.reset_keeps_mount}};
   if (eq == std::string::npos) throw Error(fmt::format("{} {} has no `=`; write e.g. {} axial_hold_weight=500.", option, setting, option));
   const std::string value = setting.substr(eq + 1);
   try {

@@ -7,7 +7,8 @@ namespace ttool::track {
 // TTool's supervision of the refiner, decided per frame from the mean contour probability.
 enum class TrackStatus {
   track,   // the refined pose is kept and the colour statistics learn from it
-  freeze,  // the update is dropped: the pose stays where it was
+  freeze,  // nothing is learnt: the pose stays at the mount pose (or where it was, without one),
+           // moved only by the lines that still see the tool, within the shake
   reset,   // the pose goes back to the user's initial pose T_i
 };
 std::string_view to_string(TrackStatus status);  // "TRACK", "FREEZE", "RESET"
@@ -112,6 +113,17 @@ struct TrackerConfig {
   double mount_shake_weight = 2.0;
   double mount_shake_deg = 0.5;
   double mount_shake_mm = 1.0;
+  // A FREEZE frame is not trusted, but with the shake prior on its refinement started at the mount
+  // pose and moved only as far as the lines that still see the contour asked: the bit drilling,
+  // its visible part measured. When that motion from the mount stays within `freeze_shake_bound`
+  // shake σ (both the turn and the shift), the frame reports it; otherwise, or with 0, the mount
+  // pose itself. Nothing is learnt from a FREEZE frame either way (docs/tracker.md, "Status").
+  double freeze_shake_bound = 2.0;
+  // 1: a RESET frame reports the user's initial pose T_i, but the tracker keeps the mount pose it
+  // has learnt, and locks on again from it under the shake prior; the camera is still fixed on the
+  // tool, and the mount is a better start than T_i. 0: a RESET forgets the mount (TTool's
+  // behaviour, and always after set_pose(), reset() and the nudges, where the user corrects it).
+  int reset_keeps_mount = 1;
 
   // Colour statistics: RGB histograms with this many bins per channel (a power of two), learnt
   // from pixels along the lines after each tracked frame.
