@@ -382,7 +382,8 @@ FrameResult Tracker::process(const cv::Mat& bgr) {
     result.status = TrackStatus::reset;
     s.pose = s.initial_pose;
     s.acquiring = true;
-    if (s.config.reset_keeps_mount == 0) s.forget_mount();
+    // Without a mount yet, the warm-up starts again from T_i.
+    if (s.config.reset_keeps_mount == 0 || !s.mount) s.forget_mount();
   } else if (result.score < s.config.freeze_below) {
     result.status = TrackStatus::freeze;
     // The refined pose is not trusted, but the mount still is: the bit has moved on its mount
