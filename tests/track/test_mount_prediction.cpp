@@ -150,7 +150,7 @@ TEST(MountPrediction, AFreezeFrameHoldsTheMountPose) {
 }
 
 // The tool at the mount, shaken by a turn of 0.4° and a shift of 0.8 mm, with a grey plate over
-// the image below row `plate_from_row` (the near part of the bit): the lines there see neither
+// the image below a row near the bit's far end (the near part of the bit): the lines there see neither
 // the tool nor the background they learnt, so the frame scores below freeze_below, while the far
 // end still shows where the bit went.
 struct PlatedFrame {
@@ -166,7 +166,7 @@ const PlatedFrame& plated_frame() {
     PlatedFrame out;
     out.truth = shake * mount_pose();
     out.bgr = test::render_tool_frame(out.truth, camera());
-    // The plate's edge: 30 % of the way from the far end's image row to the near end's.
+    // The plate's edge: 10 % of the way from the far end's image row to the near end's.
     const auto far = camera().project(out.truth * Eigen::Vector3d(0.0, 0.0, 95.0));
     const auto near = camera().project(out.truth * Eigen::Vector3d(0.0, 0.0, 0.0));
     const int row = static_cast<int>(far->y() + 0.1 * (near->y() - far->y()));
@@ -176,10 +176,10 @@ const PlatedFrame& plated_frame() {
   return frame;
 }
 
-// After the shaken sequence: the plated frame, then the plated frame after a blank one.
+// After the shaken sequence: the plated frame, a blank one, then the plated frame again.
 struct Plated {
   track::FrameResult plated, blank, after_blank;
-  double mount_error_mm = 0.0;  // the tracker's mount pose against the plated frame's truth (tip + base)
+  Pose initial;  // the tracker's T_i
 };
 
 Plated track_then_plate(const track::TrackerConfig& config) {
@@ -187,7 +187,8 @@ Plated track_then_plate(const track::TrackerConfig& config) {
   track::Tracker tracker(test::spade_bit_model(), camera(), test::perturbed(truths.front(), 2.0, 2.0, 5), config);
   for (const cv::Mat& frame : shaken_frames()) tracker.process(frame);
   Plated p;
-  // With no line to move it, a FREEZE frame leaves the pose at the mount: that pose is the mount's.
+  p.initial = tracker.initial_pose();
+  // With no line to move it, a FREEZE frame on the blank leaves the pose at the mount.
   const cv::Mat blank(camera().height(), camera().width(), CV_8UC3, cv::Scalar(128, 128, 128));
   p.plated = tracker.process(plated_frame().bgr);
   p.blank = tracker.process(blank);
@@ -225,7 +226,7 @@ TEST(MountPrediction, ARESETKeepsTheMountForTheFramesAfterIt) {
   const Plated kept = track_then_plate(config);
   config.reset_keeps_mount = 0;
   const Plated forgotten = track_then_plate(config);
-  const Pose initial = test::perturbed(shaken_truths().front(), 2.0, 2.0, 5);
+  const Pose& initial = kept.initial;
   const Pose& truth = plated_frame().truth;
   std::printf("[ metrics  ] blank frame %s; the plated frame after it: %s, tip + base from the truth %.3f mm (mount "
               "forgotten: %s, %.3f mm; T_i is %.3f mm off)\n",

@@ -117,7 +117,8 @@ struct TrackerConfig {
   // pose and moved only as far as the lines that still see the contour asked: the bit drilling,
   // its visible part measured. When that motion from the mount stays within `freeze_shake_bound`
   // shake σ (both the turn and the shift), the frame reports it; otherwise, or with 0, the mount
-  // pose itself. Nothing is learnt from a FREEZE frame either way (docs/tracker.md, "FREEZE and RESET on a fixed mount").
+  // pose itself. Nothing is learnt from a FREEZE frame either way (docs/tracker.md, "FREEZE and
+  // RESET on a fixed mount").
   double freeze_shake_bound = 2.0;
   // 1: a RESET frame reports the user's initial pose T_i, but the tracker keeps the mount pose it
   // has learnt, and locks on again from it under the shake prior; the camera is still fixed on the
