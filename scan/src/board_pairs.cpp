@@ -14,9 +14,6 @@ namespace ttool::scan {
 
 namespace {
 
-// The chessboard corners and the marker corners: a tool standing on the board hides most of
-// its chessboard (a 190 mm blade leaves 4-7 corners a photo), and the markers' 1-px blur bias,
-// which matters for the scale, does not matter for choosing pairs.
 std::optional<BoardView> pose_from_corners(const scale::BoardDetection& detection,
                                            const std::unordered_map<int, Eigen::Vector3d>& board_xyz,
                                            const Camera& camera,
@@ -24,26 +21,12 @@ std::optional<BoardView> pose_from_corners(const scale::BoardDetection& detectio
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> normalised;
   std::vector<Eigen::Vector2d> pixels;
-  auto add = [&](const Eigen::Vector3d& xyz, const Eigen::Vector2d& pixel) {
-    const auto ray = camera.unproject(pixel);
-    if (!ray || ray->z() < 1e-6) return;
-    object.emplace_back(xyz.x(), xyz.y(), xyz.z());
+  for (const BoardCorrespondence& c : board_correspondences(detection, board_xyz)) {
+    const auto ray = camera.unproject(c.pixel);
+    if (!ray || ray->z() < 1e-6) continue;
+    object.emplace_back(c.board_mm.x(), c.board_mm.y(), c.board_mm.z());
     normalised.emplace_back(ray->x() / ray->z(), ray->y() / ray->z());
-    pixels.push_back(pixel);
-  };
-  std::set<int> used;
-  for (const auto& c : detection.corners) {
-    const auto at = board_xyz.find(c.corner_id);
-    if (at == board_xyz.end()) continue;
-    add(at->second, c.pixel);
-    used.insert(c.corner_id);
-  }
-  for (const auto& m : detection.markers) {
-    for (int k = 0; k < 4; ++k) {
-      const int id = scale::marker_corner_id(m.id, k);
-      const auto at = board_xyz.find(id);
-      if (at != board_xyz.end() && !used.count(id)) add(at->second, m.corners[k]);
-    }
+    pixels.push_back(c.pixel);
   }
   if (static_cast<int>(object.size()) < std::max(options.min_corners, 4)) {
     why = fmt::format("{} board corners", object.size());
@@ -82,6 +65,8 @@ std::optional<BoardView> pose_from_corners(const scale::BoardDetection& detectio
   }
   view.centre_mm = -R.transpose() * t;
   view.axis = R.transpose().col(2);
+  view.camera_from_board.linear() = R;
+  view.camera_from_board.translation() = t;
   return view;
 }
 
@@ -107,12 +92,40 @@ Eigen::Vector3d common_look_at(const std::vector<const BoardView*>& views) {
 
 }  // namespace
 
+// The chessboard corners and the marker corners: a tool standing on the board hides most of
+// its chessboard (a 190 mm blade leaves 4-7 corners a photo), and the markers' 1-px blur bias,
+// which matters for the scale, does not matter for placing a camera.
+std::vector<BoardCorrespondence> board_correspondences(const scale::BoardDetection& detection,
+                                                       const std::unordered_map<int, Eigen::Vector3d>& board_xyz) {
+  std::vector<BoardCorrespondence> out;
+  std::set<int> used;
+  for (const auto& c : detection.corners) {
+    const auto at = board_xyz.find(c.corner_id);
+    if (at == board_xyz.end()) continue;
+    out.push_back({at->second, c.pixel});
+    used.insert(c.corner_id);
+  }
+  for (const auto& m : detection.markers) {
+    for (int k = 0; k < 4; ++k) {
+      const int id = scale::marker_corner_id(m.id, k);
+      const auto at = board_xyz.find(id);
+      if (at != board_xyz.end() && !used.count(id)) out.push_back({at->second, m.corners[k]});
+    }
+  }
+  return out;
+}
+
+std::unordered_map<int, Eigen::Vector3d> board_corner_positions(const scale::Board& board) {
+  std::unordered_map<int, Eigen::Vector3d> board_xyz;
+  for (const auto& p : board.all_corners()) board_xyz.emplace(p.id, p.position_mm);
+  return board_xyz;
+}
+
 std::map<std::string, BoardView> board_views(const std::map<std::string, scale::BoardDetection>& detections,
                                              const scale::Board& board, const Camera& camera,
                                              const BoardViewOptions& options,
                                              std::map<std::string, std::string>* not_placed) {
-  std::unordered_map<int, Eigen::Vector3d> board_xyz;  // chessboard and marker corners, by corner id
-  for (const auto& p : board.all_corners()) board_xyz.emplace(p.id, p.position_mm);
+  const auto board_xyz = board_corner_positions(board);
   std::map<std::string, BoardView> views;
   for (const auto& [name, detection] : detections) {
     std::string why;

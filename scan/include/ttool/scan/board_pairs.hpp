@@ -5,8 +5,10 @@
 // (COLMAP's matches_importer with a pair list) skips the wide-baseline pairs that SIFT cannot
 // match anyway, which are most of an exhaustive match of a capture ring.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -19,9 +21,23 @@ namespace ttool::scan {
 struct BoardView {
   Eigen::Vector3d centre_mm = Eigen::Vector3d::Zero();  // camera centre, board frame
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();      // optical axis (unit), board frame
+  Eigen::Isometry3d camera_from_board = Eigen::Isometry3d::Identity();
   int corners = 0;                                      // board corners the pose rests on
   double rms_px = 0.0;                                  // their reprojection RMS
 };
+
+struct BoardCorrespondence {
+  Eigen::Vector3d board_mm;  // a chessboard or marker corner, board frame
+  Eigen::Vector2d pixel;     // where the photo shows it
+};
+
+// Chessboard and marker corners by corner id (scale::marker_corner_id for marker corners).
+std::unordered_map<int, Eigen::Vector3d> board_corner_positions(const scale::Board& board);
+
+// Every corner of `detection` that the board holds: its chessboard corners, then the corners of
+// its markers that are not chessboard corners too.
+std::vector<BoardCorrespondence> board_correspondences(const scale::BoardDetection& detection,
+                                                       const std::unordered_map<int, Eigen::Vector3d>& board_xyz);
 
 struct BoardViewOptions {
   int min_corners = 8;        // two markers at least: one marker's 4 corners leave a flip ambiguity
