@@ -82,6 +82,72 @@ class Runner {
   bool progress_;
 };
 
+// The mapper on the matches in the database, and its models read back into `result`.
+void map_from_database(Runner& runner, const std::filesystem::path& images_dir, const std::vector<std::string>& names,
+                       const std::filesystem::path& scratch, const SfmOptions& options, SfmResult& result) {
+  namespace fs = std::filesystem;
+  const fs::path database = scratch / "database.db";
+  const fs::path sparse = scratch / "sparse";
+  const fs::path logs = scratch / "logs";
+  const std::string threads = std::to_string(options.threads);
+  const std::string seed = std::to_string(options.random_seed);
+  fs::remove_all(sparse);
+  fs::create_directories(sparse);
+  result.models.clear();
+  result.unregistered.clear();
+  result.outside_chosen_model.clear();
+  std::vector<std::string> map{"--database_path", database.string(), "--image_path", images_dir.string(),
+                               "--output_path", sparse.string(), "--random_seed", seed};
+  if (!options.colmap_defaults) {
+    // COLMAP drops models under 10 photos by default; a small scan is still a scan.
+    map.insert(map.end(), {"--Mapper.num_threads", threads, "--Mapper.min_model_size", "3"});
+    if (options.camera.calibration && !options.camera.refine) {
+      map.insert(map.end(), {"--Mapper.ba_refine_focal_length", "0", "--Mapper.ba_refine_principal_point", "0",
+                             "--Mapper.ba_refine_extra_params", "0"});
+    }
+  }
+  runner.run("mapper", map, ColmapStage::Mapping, "COLMAP mapping", names.size());
+
+  std::vector<std::pair<fs::path, SparseModel>> models;
+  std::vector<fs::path> dirs;
+  for (const auto& entry : fs::directory_iterator(sparse))
+    if (entry.is_directory() && has_sparse_model(entry.path())) dirs.push_back(entry.path());
+  // Numeric order (0, 1, ..., 10), as the mapper numbers them.
+  std::sort(dirs.begin(), dirs.end(), [](const fs::path& a, const fs::path& b) {
+    const auto sa = a.filename().string(), sb = b.filename().string();
+    return sa.size() != sb.size() ? sa.size() < sb.size() : sa < sb;
+  });
+  for (const auto& d : dirs) models.emplace_back(d, read_sparse_model(d));
+  if (models.empty()) {
+    throw Error(fmt::format("COLMAP's mapper built no model from the {} photos in {}: no pair of them shares enough "
+                            "matched features; take photos with more overlap (every part of the object in 3 or more "
+                            "photos), more texture in view and less motion blur, and read {} for details.",
+                            names.size(), images_dir.string(), (logs / "mapper.log").string()));
+  }
+  std::stable_sort(models.begin(), models.end(), [](const auto& a, const auto& b) {
+    return a.second.images.size() > b.second.images.size();
+  });
+  std::set<std::string> in_any;
+  for (const auto& [dir, m] : models) {
+    std::vector<std::string> in_model;
+    for (const auto& [id, image] : m.images) in_model.push_back(image.name);
+    std::sort(in_model.begin(), in_model.end());
+    // With several threads the mapper sometimes rebuilds part of a finished model from another
+    // initial pair; such a model holds no photo the larger one lacks, so it is not a disconnected set.
+    const bool repeats_larger_model = !result.models.empty() &&
+        std::all_of(in_model.begin(), in_model.end(), [&](const std::string& n) { return in_any.count(n) > 0; });
+    if (repeats_larger_model) continue;
+    in_any.insert(in_model.begin(), in_model.end());
+    result.models.push_back(std::move(in_model));
+  }
+  const std::set<std::string> chosen(result.models.front().begin(), result.models.front().end());
+  for (const auto& n : names) {
+    if (!in_any.count(n)) result.unregistered.push_back(n);
+    if (!chosen.count(n)) result.outside_chosen_model.push_back(n);
+  }
+  result.model = std::move(models.front().second);
+}
+
 }  // namespace
 
 SfmResult run_sfm(const std::filesystem::path& images_dir, const std::vector<std::string>& names,
@@ -158,57 +224,15 @@ SfmResult run_sfm(const std::filesystem::path& images_dir, const std::vector<std
     runner.run(result.matcher + "_matcher", match, ColmapStage::Matching, "COLMAP matching", n);
   }
 
-  std::vector<std::string> map{"--database_path", database.string(), "--image_path", images_dir.string(),
-                               "--output_path", sparse.string(), "--random_seed", seed};
-  if (!options.colmap_defaults) {
-    // COLMAP drops models under 10 photos by default; a small scan is still a scan.
-    map.insert(map.end(), {"--Mapper.num_threads", threads, "--Mapper.min_model_size", "3"});
-    if (options.camera.calibration && !options.camera.refine) {
-      map.insert(map.end(), {"--Mapper.ba_refine_focal_length", "0", "--Mapper.ba_refine_principal_point", "0",
-                             "--Mapper.ba_refine_extra_params", "0"});
-    }
-  }
-  runner.run("mapper", map, ColmapStage::Mapping, "COLMAP mapping", names.size());
-
-  std::vector<std::pair<fs::path, SparseModel>> models;
-  std::vector<fs::path> dirs;
-  for (const auto& entry : fs::directory_iterator(sparse))
-    if (entry.is_directory() && has_sparse_model(entry.path())) dirs.push_back(entry.path());
-  // Numeric order (0, 1, ..., 10), as the mapper numbers them.
-  std::sort(dirs.begin(), dirs.end(), [](const fs::path& a, const fs::path& b) {
-    const auto sa = a.filename().string(), sb = b.filename().string();
-    return sa.size() != sb.size() ? sa.size() < sb.size() : sa < sb;
-  });
-  for (const auto& d : dirs) models.emplace_back(d, read_sparse_model(d));
-  if (models.empty()) {
-    throw Error(fmt::format("COLMAP's mapper built no model from the {} photos in {}: no pair of them shares enough "
-                            "matched features; take photos with more overlap (every part of the object in 3 or more "
-                            "photos), more texture in view and less motion blur, and read {} for details.",
-                            names.size(), images_dir.string(), (logs / "mapper.log").string()));
-  }
-  std::stable_sort(models.begin(), models.end(), [](const auto& a, const auto& b) {
-    return a.second.images.size() > b.second.images.size();
-  });
-  std::set<std::string> in_any;
-  for (const auto& [dir, m] : models) {
-    std::vector<std::string> in_model;
-    for (const auto& [id, image] : m.images) in_model.push_back(image.name);
-    std::sort(in_model.begin(), in_model.end());
-    // With several threads the mapper sometimes rebuilds part of a finished model from another
-    // initial pair; such a model holds no photo the larger one lacks, so it is not a disconnected set.
-    const bool repeats_larger_model = !result.models.empty() &&
-        std::all_of(in_model.begin(), in_model.end(), [&](const std::string& n) { return in_any.count(n) > 0; });
-    if (repeats_larger_model) continue;
-    in_any.insert(in_model.begin(), in_model.end());
-    result.models.push_back(std::move(in_model));
-  }
-  const std::set<std::string> chosen(result.models.front().begin(), result.models.front().end());
-  for (const auto& n : names) {
-    if (!in_any.count(n)) result.unregistered.push_back(n);
-    if (!chosen.count(n)) result.outside_chosen_model.push_back(n);
-  }
-  result.model = std::move(models.front().second);
+  map_from_database(runner, images_dir, names, scratch, options, result);
   return result;
+}
+
+SfmResult remap_sfm(const std::filesystem::path& images_dir, const std::vector<std::string>& names,
+                    const std::filesystem::path& scratch, const SfmOptions& options, SfmResult previous) {
+  Runner runner(find_colmap(options.colmap), scratch / "logs", options.progress);
+  map_from_database(runner, images_dir, names, scratch, options, previous);
+  return previous;
 }
 
 }  // namespace ttool::scan

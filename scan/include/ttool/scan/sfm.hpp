@@ -30,8 +30,8 @@ struct SfmOptions {
   CameraSetup camera;
   std::optional<std::filesystem::path> masks;  // COLMAP mask folder: DIR/NAME.png per photo, 0 = ignore
   Matcher matcher = Matcher::Automatic;
-  int exhaustive_max_images = 60;
-  std::vector<std::pair<std::string, std::string>> pairs;  // Matcher::Board: the photo pairs to match   // Automatic: exhaustive up to this many photos, sequential above
+  int exhaustive_max_images = 60;  // Automatic: exhaustive up to this many photos, sequential above
+  std::vector<std::pair<std::string, std::string>> pairs;  // Matcher::Board: the photo pairs to match
   // SIFT features per photo. Half COLMAP's 8192: exhaustive matching of 40 photos of a tool on a
   // board then takes 220 s instead of about 400 s on 2 cores, for the same model (docs/benchmarks.md).
   int max_features = 4096;
@@ -62,5 +62,11 @@ struct SfmResult {
 // the log's path when a COLMAP command fails or no model comes out.
 SfmResult run_sfm(const std::filesystem::path& images_dir, const std::vector<std::string>& names,
                   const std::filesystem::path& scratch, const SfmOptions& options = {});
+
+// Runs COLMAP's mapper again on the features and matches run_sfm left in `scratch`, with
+// options.random_seed, and returns `previous` with the new models. The multi-threaded mapper can
+// settle on a wrong model (camera_check.hpp); another run usually does not.
+SfmResult remap_sfm(const std::filesystem::path& images_dir, const std::vector<std::string>& names,
+                    const std::filesystem::path& scratch, const SfmOptions& options, SfmResult previous);
 
 }  // namespace ttool::scan
