@@ -9,6 +9,7 @@
 #include "ttool/core/camera_io.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/scale/board_yaml.hpp"
+#include "ttool/scan/checked_model.hpp"
 #include "ttool/scan/colmap_process.hpp"
 #include "ttool/scan/model_scale.hpp"
 
@@ -163,8 +164,8 @@ ScanResult run_scan(const ScanOptions& o) {
   }
 
   fs::create_directories(o.workdir);
-  const SfmResult sfm_result = run_sfm(o.images, names, o.workdir / "colmap", sfm);
-  const std::size_t registered = sfm_result.model.images.size();
+  SfmResult sfm_result = run_sfm(o.images, names, o.workdir / "colmap", sfm);
+  std::size_t registered = sfm_result.model.images.size();
   const bool several = sfm_result.models.size() > 1;
   if (static_cast<int>(registered) < o.min_registered ||
       static_cast<double>(registered) < o.min_registered_fraction * static_cast<double>(names.size())) {
@@ -188,10 +189,17 @@ ScanResult run_scan(const ScanOptions& o) {
 
   nlohmann::json scale_json = nullptr;
   nlohmann::json board_json = nullptr;
+  nlohmann::json reposed = nlohmann::json::array();
+  nlohmann::json left_out = nlohmann::json::array();
+  int mapper_runs = 1;
   if (board) {
-    if (o.board_bundle) spdlog::info("scaling, then refining the cameras against the board");
-    const ModelScale ms = scale_model(sfm_result.model, board_check->detections, *board, o.scale, o.board_bundle);
+    CheckedModel checked = scale_and_check_model(sfm_result, sfm, o, names, *board, *board_check, warn);
+    mapper_runs = checked.mapper_runs;
+    reposed = std::move(checked.reposed);
+    left_out = std::move(checked.left_out);
+    const ModelScale& ms = checked.scale;
     result.model = ms.metric;
+    registered = result.model.images.size();  // the mapper may have run again, and photos may be left out
     result.scale = ms.estimate;
     result.bundle = ms.bundle;
     result.after_bundle = ms.after_bundle;
@@ -256,13 +264,16 @@ ScanResult run_scan(const ScanOptions& o) {
       {"images", {{"found", photos.found}, {"usable", names.size()}, {"registered", registered}}},
       {"rejected", rejected},
       {"unregistered", sfm_result.outside_chosen_model},
+      {"reposed_from_board", reposed},
+      {"left_out", left_out},
       {"models", models},
       {"warnings", result.warnings},
       {"camera", {{"source", camera_source}, {"colmap_model", sfm_result.camera_model}, {"cameras_txt", cameras}}},
       {"colmap", {{"version", sfm_result.colmap_version}, {"matcher", sfm_result.matcher},
                   {"pairs_matched", sfm_result.pairs_matched},
                   {"photos_placed_by_board", pair_plan ? pair_plan->posed : 0},
-                  {"max_features", o.sfm.max_features}, {"logs", "colmap/logs"}}},
+                  {"max_features", o.sfm.max_features}, {"mapper_runs", mapper_runs},
+                  {"random_seed", sfm.random_seed}, {"logs", "colmap/logs"}}},
       {"metric", board.has_value()},
       {"units", board ? "mm" : "arbitrary (no scale)"},
       {"frame", board ? "board: origin at the board's top-left corner, x along columns, y down the rows, board plane z = 0"

@@ -13,6 +13,7 @@
 #include "ttool/scale/scale_estimate.hpp"
 #include "ttool/scan/board_check.hpp"
 #include "ttool/scan/board_pairs.hpp"
+#include "ttool/scan/camera_check.hpp"
 #include "ttool/scan/image_set.hpp"
 #include "ttool/scan/sfm.hpp"
 
@@ -31,6 +32,11 @@ struct ScanOptions {
   // With a board and a calibration, the automatic matcher matches only photos taken from nearby
   // directions (board_pairs.hpp); otherwise it matches exhaustively.
   PairPlanOptions pair_plan;
+  // Registered cameras that miss the board's corners are moved where the board puts them
+  // (camera_check.hpp). When most miss them, the model is wrong and the mapper runs again, up to
+  // this many runs in all.
+  CameraCheckOptions camera_check;
+  int mapper_runs = 3;
   scale::ScaleOptions scale;
   // Refine the metric cameras against the board held at its printed geometry (board_bundle.hpp);
   // empty to keep SfM's cameras as the similarity moved them.
