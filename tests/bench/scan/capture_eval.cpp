@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -109,6 +110,9 @@ MeshRow evaluate_mesh(const std::string& tool, const std::filesystem::path& trut
   row.truth_length_mm = c.truth_length_mm;
   row.scanned_diameter_mm = c.scanned_diameter_mm;
   row.truth_diameter_mm = c.truth_diameter_mm;
+  const Eigen::Vector3d z = c.alignment.linear() * Eigen::Vector3d::UnitZ();
+  row.frame_tilt_deg = std::acos(std::clamp(z.z(), -1.0, 1.0)) * 180.0 / M_PI;
+  row.frame_offset_mm = c.alignment.translation().norm();
   const TriangleMesh visible_truth = clip_with_cap(truth, cut_normal, cut_offset);
   const TriangleMesh aligned = mesh::transformed_mesh(scanned, c.alignment);
   const mesh::SilhouetteIoU iou = mesh::silhouette_iou(aligned, visible_truth, *scoring.camera, scoring.views, 1);
@@ -124,9 +128,11 @@ void print_mesh_row(const MeshRow& r) {
     std::printf("%-30s no model: %s\n", r.tool.c_str(), r.failure.c_str());
     return;
   }
-  std::printf("%-30s IoU %.4f (min %.4f, as stored %.4f)  Chamfer %.3f mm (Hausdorff %.2f)  length %.2f vs %.2f "
-              "(%+.2f) mm  diameter %.2f vs %.2f (%+.2f) mm  cut %.2f mm  %zu triangles  %.0f s\n",
-              r.tool.c_str(), r.iou_mean, r.iou_min, r.iou_stored_mean, r.chamfer_mm, r.hausdorff_mm,
+  std::printf("%-30s IoU %.4f (min %.4f, as stored %.4f)  frame %.2f deg, %.2f mm off  Chamfer %.3f mm (Hausdorff "
+              "%.2f)  length %.2f vs %.2f (%+.2f) mm  diameter %.2f vs %.2f (%+.2f) mm  cut %.2f mm  %zu triangles  "
+              "%.0f s\n",
+              r.tool.c_str(), r.iou_mean, r.iou_min, r.iou_stored_mean, r.frame_tilt_deg, r.frame_offset_mm,
+              r.chamfer_mm, r.hausdorff_mm,
               r.scanned_length_mm, r.truth_length_mm, r.length_error_mm, r.scanned_diameter_mm, r.truth_diameter_mm,
               r.diameter_error_mm, r.stand_cut_mm, r.triangles, r.seconds);
 }
@@ -135,15 +141,18 @@ void print_mesh_table(const std::vector<MeshRow>& rows, const std::string& setup
   std::printf("\n%s; goal: IoU >= 0.98, Chamfer <= 0.3 mm, |length|, |diameter| error <= 0.2 mm, <= 300 s for 40 "
               "photos of 1600x1200\n\n",
               setup.c_str());
-  std::printf("| tool | silhouette IoU mean (min) | IoU as stored | Chamfer (mm) | Hausdorff (mm) | length error (mm) | "
-              "diameter error (mm) | stand cut (mm) | ttool scan (s) |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| tool | silhouette IoU mean (min) | IoU as stored | frame tilt (deg) | frame offset (mm) | Chamfer (mm) | "
+              "Hausdorff (mm) | length error (mm) | diameter error (mm) | stand cut (mm) | ttool scan (s) |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const MeshRow& r : rows) {
     if (!r.ok) {
-      std::printf("| %s | no model: %s | | | | | | | %.0f |\n", r.tool.c_str(), r.failure.c_str(), r.seconds);
+      std::printf("| %s | no model: %s | | | | | | | | | %.0f |\n", r.tool.c_str(), r.failure.c_str(), r.seconds);
       continue;
     }
-    std::printf("| %s | %.4f (%.4f) | %.4f | %.3f | %.2f | %+.2f (%.2f vs %.2f) | %+.2f (%.2f vs %.2f) | %.2f | %.0f |\n",
-                r.tool.c_str(), r.iou_mean, r.iou_min, r.iou_stored_mean, r.chamfer_mm, r.hausdorff_mm,
+    std::printf("| %s | %.4f (%.4f) | %.4f | %.2f | %.2f | %.3f | %.2f | %+.2f (%.2f vs %.2f) | %+.2f (%.2f vs %.2f) | "
+                "%.2f | %.0f |\n",
+                r.tool.c_str(), r.iou_mean, r.iou_min, r.iou_stored_mean, r.frame_tilt_deg, r.frame_offset_mm,
+                r.chamfer_mm, r.hausdorff_mm,
                 r.length_error_mm, r.scanned_length_mm, r.truth_length_mm, r.diameter_error_mm, r.scanned_diameter_mm,
                 r.truth_diameter_mm, r.stand_cut_mm, r.seconds);
   }

@@ -38,6 +38,9 @@ struct MeshRow {
   std::string failure;          // why there is no model (the scan's last error line)
   double iou_mean = 0.0, iou_min = 0.0;  // after the ICP alignment of compare_meshes (shape)
   double iou_stored_mean = 0.0;          // as stored: canonical frame, no alignment
+  // How far the stored canonical frame is from the truth's (the ICP alignment): the turn of the
+  // tool axis (z; bars and bits) or arbor axis (discs), and where the scan's origin lands.
+  double frame_tilt_deg = 0.0, frame_offset_mm = 0.0;
   double chamfer_mm = 0.0, hausdorff_mm = 0.0;
   double length_error_mm = 0.0, diameter_error_mm = 0.0;
   double scanned_length_mm = 0.0, truth_length_mm = 0.0;
