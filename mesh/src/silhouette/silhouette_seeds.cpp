@@ -5,6 +5,7 @@
 // never overturn them.
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "ttool/mesh/silhouette.hpp"
@@ -105,8 +106,10 @@ cv::Mat silhouette_seeds(const cv::Mat& verdicts, const PixelRays& rays, const S
     // Inside the bound, off the page, with no table pixel near: the table test found the ray
     // blocked, and the other views left the space there: the object itself.
     cv::Mat near_table;
-    cv::dilate((verdicts == kTable) | (verdicts == kTableColoured), near_table, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(7, 7)));
-    seeds.setTo(cv::GC_FGD, eroded((verdicts == kOffPage) & bound & (near_table == 0), 1));
+    const int r = std::max(0, options.table_margin_px);
+    cv::dilate((verdicts == kTable) | (verdicts == kTableColoured), near_table,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+    seeds.setTo(cv::GC_FGD, (verdicts == kOffPage) & bound & (near_table == 0));
     seeds.setTo(cv::GC_BGD, bound == 0);
   }
   seeds.setTo(cv::GC_BGD, rays.in_volume == 0);

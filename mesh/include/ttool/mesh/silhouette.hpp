@@ -76,6 +76,11 @@ struct SilhouetteOptions {
   // The same test where the page-seen support disputes it: only a match within this is table.
   double disputed_table_tolerance = 2.0;
   double table_blur_px = 1.5;
+  // Off the page and inside the multi-view bound, a pixel the table test found blocked is
+  // definite object when no table pixel lies within this many pixels; nearer ones are left to
+  // GrabCut, whose colour models give a dark flight edge to a dark table (3 px + a 1 px erosion,
+  // until session 15, kept every flight edge of an auger from being definite: IoU 0.64).
+  int table_margin_px = 2;
   // Connected parts smaller than this fraction of the largest part are dropped as specks.
   double min_component_fraction = 0.02;
   // Below this share of the volume's projection seen on the page the board cannot vouch for the
