@@ -97,8 +97,8 @@ Eigen::Vector3d centre_in_board_mm(const ColmapImage& image) { return kScale * (
 // The model in the board frame, as the board's scale estimate and bundle give it.
 SparseModel metric(const SparseModel& model) { return ttool::transformed(model, kScale, kRotation, kShift); }
 
-// What the board's scale estimate gives: the true similarity, 0.3 % too large as on the
-// brad-point capture whose misplaced cameras pulled it.
+// A similarity from the board's scale estimate, 0.3 % off in scale (far worse than the scans'
+// 0.03 %), so that the board poses are put through an inexact one.
 ttool::scale::Similarity board_similarity() {
   ttool::scale::Similarity s;
   s.scale = kScale * 1.003;

@@ -3,9 +3,9 @@
 // multi-threaded mapper sometimes registers a few photos at a wrong but self-consistent pose, and
 // sometimes settles on a wrong model altogether. On a brad-point capture three top-ring photos
 // came out 70-200 mm off: seen almost square-on, the board's image hardly tells that pose from
-// the true one (the planar pose ambiguity), so their board corners missed by only 5-9 px, pulled
-// the scale by +0.3 %, and were dropped as outliers by the board bundle, which left the cameras
-// where they were.
+// the true one (the planar pose ambiguity), so their board corners missed by only 5-9 px and
+// were dropped as outliers by the board bundle, which left the cameras where they were, to be
+// carved from.
 //
 // After the board bundle the good cameras show the chessboard corners within a fraction of a
 // pixel (0.14-0.38 px on that capture, under 2 px at 640x480), so a camera that misses them by
