@@ -235,6 +235,34 @@ TEST(Silhouette, AToolOfTheTablesColourIsKeptBeyondThePageByTheViewsThatSeeItOnT
   EXPECT_LT(with, 0.1);
 }
 
+// A flight edge of an auger seen beyond the page: a strip the table test found blocked, between
+// table pixels, inside the multi-view bound. Wide enough, its middle is definite object, so
+// GrabCut's colour models cannot give it to a table of the same colour.
+int definite_object_in_strip(int strip_px, int margin_px) {
+  const int rows = 40, cols = 41;
+  cv::Mat verdicts(rows, cols, CV_8UC1, cv::Scalar(mesh::kTable));
+  const int first = (cols - strip_px) / 2;
+  verdicts(cv::Rect(first, 0, strip_px, rows)).setTo(mesh::kOffPage);
+  mesh::PixelRays rays;
+  rays.in_volume = cv::Mat(rows, cols, CV_8UC1, cv::Scalar(255));
+  rays.board_xy = cv::Mat(rows, cols, CV_32FC2, cv::Scalar(0, 0));
+  const cv::Mat bound(rows, cols, CV_8UC1, cv::Scalar(255));
+  mesh::SilhouetteOptions options;
+  options.table_margin_px = margin_px;
+  const cv::Mat seeds = mesh::silhouette_seeds(verdicts, rays, options, bound);
+  return cv::countNonZero(seeds == cv::GC_FGD);
+}
+
+TEST(Silhouette, ANarrowStripThatBlocksTheTableIsDefiniteObjectInItsMiddle) {
+  // 2 px margin: of a 5 px strip the middle column (3 px from the table on both sides) is definite.
+  EXPECT_EQ(definite_object_in_strip(5, 2), 40);
+  EXPECT_EQ(definite_object_in_strip(7, 2), 3 * 40);
+  EXPECT_EQ(definite_object_in_strip(3, 2), 0) << "a 3 px strip stays with GrabCut: its pixels touch the table";
+  // A 3 px margin (before session 15 it also came with a 1 px erosion) leaves a 5 px strip to GrabCut.
+  EXPECT_EQ(definite_object_in_strip(7, 3), 40);
+  EXPECT_EQ(definite_object_in_strip(5, 3), 0);
+}
+
 TEST(Silhouette, WrongPhotoSizeIsRefused) {
   const auto scene = photograph(test::camera_looking_at_board(40.0, 10.0, 300.0), 0.0, 0.0);
   cv::Mat small;
