@@ -78,27 +78,28 @@ CameraCheck check_cameras_against_board(const SparseModel& metric,
       ++check.agreeing;
       continue;
     }
-    MisplacedCamera m{image->name, r, std::numeric_limits<double>::quiet_NaN()};
+    MisplacedCamera m{image->name, r, std::nullopt, std::numeric_limits<double>::quiet_NaN()};
     const auto views = board_views({{image->name, detections.at(image->name)}}, board, metric.cameras.at(image->camera_id));
-    if (!views.empty()) m.offset_mm = (image->centre() - views.begin()->second.centre_mm).norm();
+    if (!views.empty()) {
+      m.camera_from_board = views.begin()->second.camera_from_board;
+      m.offset_mm = (image->centre() - views.begin()->second.centre_mm).norm();
+    }
     check.misplaced.push_back(m);
   }
   return check;
 }
 
-void repose_misplaced_cameras(SparseModel& model, const CameraCheck& check,
-                              const std::map<std::string, scale::BoardDetection>& detections,
-                              const scale::Board& board, const scale::Similarity& s) {
+void repose_misplaced_cameras(SparseModel& model, const CameraCheck& check, const scale::Similarity& s) {
   if (check.misplaced.empty() || !check.model_agrees()) return;
-  std::set<std::string> names;
-  for (const auto& m : check.misplaced) names.insert(m.name);
+  std::map<std::string, Eigen::Isometry3d> poses;
+  for (const auto& m : check.misplaced)
+    if (m.camera_from_board) poses.emplace(m.name, *m.camera_from_board);
   std::set<int> moved;
   for (auto& [id, image] : model.images) {
-    if (!names.count(image.name)) continue;
-    const auto views = board_views({{image.name, detections.at(image.name)}}, board, model.cameras.at(image.camera_id));
-    if (views.empty()) continue;
+    const auto pose = poses.find(image.name);
+    if (pose == poses.end()) continue;
     // x_cam = R_cb (s R x + t) + t_cb, and a pose in model units may be divided by s.
-    const Eigen::Isometry3d& T = views.begin()->second.camera_from_board;
+    const Eigen::Isometry3d& T = pose->second;
     image.camera_from_world.linear() = T.linear() * s.rotation;
     image.camera_from_world.translation() = (T.linear() * s.translation + T.translation()) / s.scale;
     moved.insert(id);

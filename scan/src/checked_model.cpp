@@ -71,7 +71,7 @@ CheckedModel scale_and_check_model(SfmResult& sfm_result, SfmOptions& sfm, const
   }
 
   SparseModel patched = sfm_result.model;
-  repose_misplaced_cameras(patched, check, detections, board, ms->estimate.sfm_to_board);
+  repose_misplaced_cameras(patched, check, ms->estimate.sfm_to_board);
   ModelScale again = scale_model(patched, detections, board, o.scale, o.board_bundle);
   const CameraCheck after = check_cameras_against_board(again.metric, detections, board, o.camera_check);
   std::set<std::string> still;

@@ -91,6 +91,7 @@ void map_from_database(Runner& runner, const std::filesystem::path& images_dir, 
   const fs::path logs = scratch / "logs";
   const std::string threads = std::to_string(options.threads);
   const std::string seed = std::to_string(options.random_seed);
+  // The mapper appends models to what it finds there.
   fs::remove_all(sparse);
   fs::create_directories(sparse);
   result.models.clear();
@@ -155,15 +156,12 @@ SfmResult run_sfm(const std::filesystem::path& images_dir, const std::vector<std
   const auto exe = find_colmap(options.colmap);
   namespace fs = std::filesystem;
   const fs::path database = scratch / "database.db";
-  const fs::path sparse = scratch / "sparse";
   const fs::path logs = scratch / "logs";
-  // COLMAP skips photos already in a database and appends models: start clean.
+  // COLMAP skips photos already in a database: start clean (map_from_database clears the models).
   fs::remove(database);
   fs::remove(scratch / "database.db-shm");
   fs::remove(scratch / "database.db-wal");
-  fs::remove_all(sparse);
   fs::remove_all(logs);
-  fs::create_directories(sparse);
   fs::create_directories(logs);
   std::string list;
   for (const auto& n : names) list += n + "\n";

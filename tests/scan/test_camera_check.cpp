@@ -127,7 +127,7 @@ TEST(CameraCheck, FindsTheCamerasSfmMisplacedAndPutsThemWhereTheBoardSees) {
   EXPECT_LT(check.misplaced[1].board_rms_px, 8.0);
 
   const auto similarity = board_similarity();
-  ttool::scan::repose_misplaced_cameras(s.model, check, s.detections, board, similarity);
+  ttool::scan::repose_misplaced_cameras(s.model, check, similarity);
   for (int id : {37, 38}) {
     // Through the similarity's 0.3 % scale error, which the board bundle then takes out.
     EXPECT_LT((centre_in_board_mm(s.model.images.at(id)) - s.true_centres_mm.at(id)).norm(), 2.5)
@@ -154,7 +154,7 @@ TEST(CameraCheck, AModelMostlyOffTheBoardIsWrongAndIsNotPatched) {
   EXPECT_LE(check.agreeing, 4);
   EXPECT_FALSE(check.model_agrees());
   const SparseModel before = s.model;
-  ttool::scan::repose_misplaced_cameras(s.model, check, s.detections, board, board_similarity());
+  ttool::scan::repose_misplaced_cameras(s.model, check, board_similarity());
   for (const auto& [id, image] : s.model.images) {
     EXPECT_TRUE(image.camera_from_world.isApprox(before.images.at(id).camera_from_world)) << "photo " << id;
   }

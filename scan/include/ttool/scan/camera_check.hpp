@@ -12,7 +12,9 @@
 // several pixels is misplaced. It is put where its board corners alone place it, its feature
 // matches (which misled COLMAP) left out, and the bundle runs again; a camera that still misses
 // the board then is left out of the model.
+#include <Eigen/Geometry>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -38,7 +40,9 @@ struct CameraCheckOptions {
 struct MisplacedCamera {
   std::string name;
   double board_rms_px = 0.0;  // its chessboard corners through its camera
-  double offset_mm = 0.0;     // its centre against where its board corners alone put it; NaN if they give no pose
+  // Where its board corners alone put it (board_pairs.hpp), when they give a pose.
+  std::optional<Eigen::Isometry3d> camera_from_board;
+  double offset_mm = 0.0;     // its centre against that pose's; NaN without one
 };
 
 struct CameraCheck {
@@ -61,9 +65,7 @@ CameraCheck check_cameras_against_board(const SparseModel& metric,
 // Moves each misplaced camera of `model` (COLMAP units; board = sfm_to_board(x)) to the pose its
 // board corners give and leaves its feature matches out. A photo whose corners give no pose keeps
 // its camera. Does nothing when the model does not agree with the board.
-void repose_misplaced_cameras(SparseModel& model, const CameraCheck& check,
-                              const std::map<std::string, scale::BoardDetection>& detections,
-                              const scale::Board& board, const scale::Similarity& sfm_to_board);
+void repose_misplaced_cameras(SparseModel& model, const CameraCheck& check, const scale::Similarity& sfm_to_board);
 
 // Removes the photos named from the model, and their observations from the points' tracks.
 void remove_images(SparseModel& model, const std::set<std::string>& names);
