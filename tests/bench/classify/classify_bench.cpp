@@ -109,7 +109,27 @@ fs::path set_folder(const fs::path& cache, const std::string& set, int side) {
 struct Sample {
   fs::path image;
   std::string truth;
+  double visible = -1.0;  // the renderer's visible fraction of the tool (scoring only); -1 unknown
 };
+
+// Where the wood hides the tool, one image may not show what tells two sizes or two bars apart,
+// so the figures are also given by how much of the tool the renderer says is visible.
+constexpr int kVisibilityBins = 3;
+const char* const kVisibilityNames[kVisibilityBins] = {"in the air (visible >= 0.97)", "partly hidden (0.5-0.97)",
+                                                        "mostly hidden (< 0.5)"};
+int visibility_bin(double visible) { return visible >= 0.97 || visible < 0.0 ? 0 : (visible >= 0.5 ? 1 : 2); }
+
+// The frame record `ttool render` wrote beside the image (records/SCENE/FRAME.json, docs/datasets.md).
+double recorded_visible_fraction(const fs::path& set, const fs::path& image) {
+  const std::string stem = image.stem().string();  // SCENE_FRAME
+  const auto cut = stem.find('_');
+  if (cut == std::string::npos) return -1.0;
+  const fs::path record = set / "records" / stem.substr(0, cut) / (stem.substr(cut + 1) + ".json");
+  if (!fs::exists(record)) return -1.0;
+  const nlohmann::json j = nlohmann::json::parse(read_file(record));
+  if (!j.contains("scene_gt_info") || j["scene_gt_info"].empty()) return -1.0;
+  return j["scene_gt_info"][0].value("visib_fract", -1.0);
+}
 
 std::vector<Sample> eval_samples(const fs::path& set) {
   std::vector<Sample> out;
@@ -117,7 +137,8 @@ std::vector<Sample> eval_samples(const fs::path& set) {
     const fs::path dir = set / "classify" / split;
     if (!fs::is_directory(dir)) continue;
     for (const auto& c : fs::directory_iterator(dir))
-      for (const auto& f : fs::directory_iterator(c.path())) out.push_back({f.path(), c.path().filename().string()});
+      for (const auto& f : fs::directory_iterator(c.path()))
+        out.push_back({f.path(), c.path().filename().string(), recorded_visible_fraction(set, f.path())});
   }
   std::sort(out.begin(), out.end(), [](const Sample& a, const Sample& b) { return a.image < b.image; });
   return out;
@@ -169,6 +190,8 @@ struct SizeTally {
   int fit_right = 0;
   int refined = 0;
   double fit_ms = 0.0;
+  // The same counts by visibility_bin().
+  int bin_typology_right[kVisibilityBins] = {}, bin_alone_right[kVisibilityBins] = {}, bin_fit_right[kVisibilityBins] = {};
 };
 
 // Settles the size of every image of a multi-size tool whose top entry has the right typology.
@@ -184,7 +207,10 @@ SizeTally tally_sizes(const std::vector<Sample>& samples, const std::vector<std:
     ++t.considered;
     if (library.get(rankings[i][0].tool_id).typology != library.get(samples[i].truth).typology) continue;
     ++t.typology_right;
+    const int bin = visibility_bin(samples[i].visible);
+    ++t.bin_typology_right[bin];
     t.alone_right += rankings[i][0].tool_id == samples[i].truth;
+    t.bin_alone_right[bin] += rankings[i][0].tool_id == samples[i].truth;
     cv::Mat image = cv::imread(samples[i].image.string(), cv::IMREAD_COLOR);
     if (side > 0) cv::resize(image, image, cv::Size(side, side), 0, 0, cv::INTER_LINEAR);
     const auto t0 = std::chrono::steady_clock::now();
@@ -199,6 +225,7 @@ SizeTally tally_sizes(const std::vector<Sample>& samples, const std::vector<std:
                    c.tool_id.c_str(), c.probability, c.fit_score, moved.x(), moved.y(), moved.z(), turned);
     }
     t.fit_right += s.with_fit.front().tool_id == samples[i].truth;
+    t.bin_fit_right[bin] += s.with_fit.front().tool_id == samples[i].truth;
   }
   return t;
 }
@@ -210,6 +237,11 @@ void print_size_tally(const std::string& set, const SizeTally& t) {
     std::printf("  classifier alone %.2f%% (%d), classifier plus fit %.2f%% (%d); fit %.0f ms per refined image\n",
                 100.0 * t.alone_right / t.typology_right, t.alone_right, 100.0 * t.fit_right / t.typology_right, t.fit_right,
                 t.refined ? t.fit_ms / t.refined : 0.0);
+  for (int b = 0; b < kVisibilityBins; ++b)
+    if (t.bin_typology_right[b] > 0)
+      std::printf("    %-30s %3d images: alone %.2f%% (%d), plus fit %.2f%% (%d)\n", kVisibilityNames[b], t.bin_typology_right[b],
+                  100.0 * t.bin_alone_right[b] / t.bin_typology_right[b], t.bin_alone_right[b],
+                  100.0 * t.bin_fit_right[b] / t.bin_typology_right[b], t.bin_fit_right[b]);
 }
 
 int run_benchmark(const Options& o) {
@@ -258,6 +290,7 @@ int run_benchmark(const Options& o) {
   std::map<std::string, std::map<std::string, int>> confusion;
   std::vector<std::vector<track::RankedTool>> rankings;
   int top1 = 0, top3 = 0;
+  int bin_images[kVisibilityBins] = {}, bin_top1[kVisibilityBins] = {};
   double ms = 0.0;
   for (const Sample& s : samples) {
     const cv::Mat bgr = cv::imread(s.image.string(), cv::IMREAD_COLOR);
@@ -265,6 +298,8 @@ int run_benchmark(const Options& o) {
     auto ranked = classifier.rank(bgr);
     ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     top1 += ranked[0].tool_id == s.truth;
+    ++bin_images[visibility_bin(s.visible)];
+    bin_top1[visibility_bin(s.visible)] += ranked[0].tool_id == s.truth;
     for (int k = 0; k < 3 && k < static_cast<int>(ranked.size()); ++k) top3 += ranked[k].tool_id == s.truth;
     ++confusion[s.truth][ranked[0].tool_id];
     rankings.push_back(std::move(ranked));
@@ -272,6 +307,9 @@ int run_benchmark(const Options& o) {
   const double n = static_cast<double>(samples.size());
   std::printf("evaluation set: %zu images; top-1 %.2f%%, top-3 %.2f%%; inference %.2f ms per frame (one thread, %dx%d, preprocessing included)\n",
               samples.size(), 100.0 * top1 / n, 100.0 * top3 / n, ms / n, classifier.input_size(), classifier.input_size());
+  for (int b = 0; b < kVisibilityBins; ++b)
+    if (bin_images[b] > 0)
+      std::printf("  %-30s %4d images: top-1 %.2f%%\n", kVisibilityNames[b], bin_images[b], 100.0 * bin_top1[b] / bin_images[b]);
   print_confusion(classifier.labels(), confusion);
 
   // 4. Size inside the typologies with two or more sizes: classifier alone vs plus the fit.
