@@ -13,6 +13,7 @@ reads model.onnx, labels.txt and classifier.json and repeats the preprocessing o
 import argparse
 import hashlib
 import json
+import math
 import os
 import random
 import sys
@@ -123,14 +124,49 @@ def load_transfer_weights(net, path):
 # Data
 
 
-def preprocess(image, size):
-    """PIL RGB image -> normalised 3xHxW float tensor, exactly as the C++ runtime does it:
-    the centre square (a 1280x720 onboard frame becomes its 720x720 centre, the renderer's
-    classifier crop), resized to size x size with an area filter, ImageNet mean and std."""
+def classifier_square(image, crop):
+    """The square the network sees, exactly as the C++ runtime takes it: a frame of the camera's
+    size, or of its aspect at another resolution (the region scaled with it), is cut to the render
+    recipe's crop (`crop`: {"frame": [W, H], "region": [x, y, side, side]}); any other image is
+    taken to be that crop already, and its centre square is used ("centre_square": a 1280x720
+    frame becomes its 720x720 centre, the default recipe's crop)."""
     w, h = image.size
-    side = min(w, h)
-    x0, y0 = (w - side) // 2, (h - side) // 2
-    image = image.crop((x0, y0, x0 + side, y0 + side))
+    fw, fh = crop["frame"] if isinstance(crop, dict) else (0, 0)
+    sx, sy = (w / fw, h / fh) if fw else (0.0, 0.0)
+    if fw and abs(sx - sy) <= 0.01 * sx:  # the camera's frame, or the same view at another resolution
+        x, y, region_side, _ = crop["region"]
+        side = min(int(math.floor(region_side * min(sx, sy) + 0.5)), w, h)
+        x0 = min(int(math.floor(x * sx + 0.5)), w - side)
+        y0 = min(int(math.floor(y * sy + 0.5)), h - side)
+    else:
+        side = min(w, h)
+        x0, y0 = (w - side) // 2, (h - side) // 2
+    return image.crop((x0, y0, x0 + side, y0 + side)), side
+
+
+def parse_crop(frame, region):
+    """--frame WxH and --crop X,Y,SIDE,SIDE -> the classifier.json "crop" value."""
+    if not frame and not region:
+        return "centre_square"
+    if not (frame and region):
+        raise UserError("--frame and --crop go together: give the camera's frame size and the render recipe's "
+                        "output.crop, e.g. --frame 1280x720 --crop 400,240,480,480.")
+    try:
+        fw, fh = (int(v) for v in frame.lower().split("x"))
+        x, y, w, h = (int(v) for v in region.split(","))
+    except ValueError:
+        raise UserError(f"--frame {frame} --crop {region} is not WxH and X,Y,W,H in pixels; "
+                        "give e.g. --frame 1280x720 --crop 400,240,480,480.") from None
+    if w != h or w <= 0 or x < 0 or y < 0 or x + w > fw or y + h > fh:
+        raise UserError(f"--crop {region} is not a square inside the {fw}x{fh} frame; give the render recipe's "
+                        "output.crop, whose sides are equal.")
+    return {"frame": [fw, fh], "region": [x, y, w, h]}
+
+
+def preprocess(image, size, crop="centre_square"):
+    """PIL RGB image -> normalised 3xHxW float tensor, exactly as the C++ runtime does it:
+    classifier_square(), resized to size x size with an area filter, ImageNet mean and std."""
+    image, side = classifier_square(image, crop)
     if side != size:
         image = image.resize((size, size), Image.BOX)
     x = torch.from_numpy(np.asarray(image, dtype=np.float32).copy()).permute(2, 0, 1) / 255.0
@@ -206,11 +242,7 @@ def load_pixels(samples, size):
     out = torch.empty((len(samples), 3, size, size), dtype=torch.uint8)
     for i, (path, _, _) in enumerate(samples):
         with Image.open(path) as im:
-            im = im.convert("RGB")
-            w, h = im.size
-            side = min(w, h)
-            x0, y0 = (w - side) // 2, (h - side) // 2
-            im = im.crop((x0, y0, x0 + side, y0 + side))
+            im, side = classifier_square(im.convert("RGB"), "centre_square")  # renders are the crop already
             if side != size:
                 im = im.resize((size, size), Image.BOX)
             out[i] = torch.from_numpy(np.asarray(im).copy()).permute(2, 0, 1)
@@ -352,6 +384,7 @@ def train(args):
         raise UserError(f"--zoom {args.zoom} is outside 1..2; give the largest zoom of the augmentation, e.g. 1.1 (1: none).")
     if not 0.0 <= args.shift <= 0.5:
         raise UserError(f"--shift {args.shift} is outside 0..0.5; give the largest shift as a fraction of the half side, e.g. 0.06 (0: none).")
+    crop = parse_crop(args.frame, args.crop)
     seed_everything(args.seed)
     torch.set_num_threads(args.threads)
     root = find_classify_root(args.data)
@@ -430,7 +463,7 @@ def train(args):
     os.replace(os.path.join(args.out, "model.pt.tmp"), os.path.join(args.out, "model.pt"))
     write_text_atomic(os.path.join(args.out, "labels.txt"), "".join(c + "\n" for c in classes))
     meta = {"format_version": FORMAT_VERSION, "arch": args.arch, "width": args.width, "input_size": args.size,
-            "channel_order": "RGB", "crop": "centre_square", "resize": "area", "mean": IMAGENET_MEAN,
+            "channel_order": "RGB", "crop": crop, "resize": "area", "mean": IMAGENET_MEAN,
             "std": IMAGENET_STD, "output": "softmax", "labels": "labels.txt", "model": "model.onnx"}
     write_text_atomic(os.path.join(args.out, "classifier.json"), json.dumps(meta, indent=2) + "\n")
     write_text_atomic(os.path.join(args.out, "train_log.jsonl"), "".join(line + "\n" for line in log_lines))
@@ -462,9 +495,15 @@ def predict(args):
     the PyTorch weights (not the ONNX file): the reference the C++ runtime is tested against."""
     torch.set_num_threads(1)
     net, ckpt = load_trained(args.model)
+    # The crop the runtime applies is classifier.json's, so the reference reads the same file.
+    meta_path = os.path.join(args.model, "classifier.json")
+    crop = "centre_square"
+    if os.path.isfile(meta_path):
+        with open(meta_path) as f:
+            crop = json.load(f).get("crop", "centre_square")
     for path in args.images:
         with Image.open(path) as im:
-            x = preprocess(im.convert("RGB"), ckpt["size"]).unsqueeze(0)
+            x = preprocess(im.convert("RGB"), ckpt["size"], crop).unsqueeze(0)
         with torch.no_grad():
             p = F.softmax(net(x), dim=1)[0].double().tolist()
         print(json.dumps({"image": path, "probabilities": p}))
@@ -488,6 +527,8 @@ def main(argv):
     t.add_argument("--zoom", type=float, default=1.0, help="largest zoom of the augmentation (1: none)")
     t.add_argument("--shift", type=float, default=0.0, help="largest shift of the augmentation, fraction of the half side")
     t.add_argument("--threads", type=int, default=2)
+    t.add_argument("--frame", default="", help="the camera's frame size WxH, with --crop")
+    t.add_argument("--crop", default="", help="the render recipe's output.crop X,Y,W,H: frames of --frame size are cut to it")
     p = sub.add_parser("predict", help="probabilities of images from a trained model's PyTorch weights")
     p.add_argument("--model", required=True)
     p.add_argument("images", nargs="+")

@@ -75,6 +75,9 @@ TEST(TrainCli, RefusesAnEmptyClassFolderOneClassAndToolsNotInTheLibrary) {
   r = run_command(ttool_cmd("train --data " + (dir / "set").string() + common + " --weights " + (dir / "none.pth").string()));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("none.pth does not exist"), std::string::npos) << r.output;
+  r = run_command(ttool_cmd("train --data " + (dir / "set").string() + common + " --frame 1280x720"));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--frame and --crop go together"), std::string::npos) << r.output;
   r = run_command(ttool_cmd("train --data " + (dir / "set").string() + common + " --zoom 0.5"));
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("--zoom 0.5 is outside 1..2"), std::string::npos) << r.output;

@@ -169,6 +169,71 @@ TEST(ClassifierRuntime, OpenCvDnnGivesPyTorchsProbabilitiesWithin1e4) {
   EXPECT_GE(ranked[1].probability, ranked[2].probability);
 }
 
+// A camera frame is cut to the render recipe's crop (classifier.json "crop": frame and region),
+// by the runtime and by the training program's reference alike; a render, which is that crop
+// already, is taken whole.
+TEST(ClassifierRuntime, AFrameIsCutToTheRecipesCropAsTheReferenceCutsIt) {
+  REQUIRE_TORCH();
+  const TinyModel& m = tiny_model();
+  ASSERT_EQ(m.exit_code, 0) << m.log;
+  const fs::path model = m.dir / "model_cropped";
+  fs::create_directories(model);
+  for (const auto& f : fs::directory_iterator(m.model)) fs::copy_file(f.path(), model / f.path().filename(), fs::copy_options::overwrite_existing);
+  auto meta = nlohmann::json::parse(read_file(model / "classifier.json"));
+  meta["crop"] = {{"frame", {96, 64}}, {"region", {30, 0, 64, 64}}};
+  write_file_atomic(model / "classifier.json", meta.dump(2));
+  const track::ToolClassifier classifier = track::ToolClassifier::load(model);
+
+  // The 64x64 region of a 96x64 frame, off its centre (whose square would start at x = 16).
+  std::mt19937 rng(11);
+  cv::Mat region;
+  cv::resize(synthetic_image(0, rng), region, {64, 64}, 0, 0, cv::INTER_NEAREST);
+  cv::Mat frame(64, 96, CV_8UC3, cv::Scalar(240, 240, 240));
+  cv::randu(frame, cv::Scalar::all(0), cv::Scalar::all(255));
+  region.copyTo(frame(cv::Rect(30, 0, 64, 64)));
+  cv::imwrite((m.dir / "frame.png").string(), frame);
+  cv::imwrite((m.dir / "region.png").string(), region);
+
+  // The same frame at twice the resolution (the camera's aspect): the region scales with it.
+  cv::Mat frame2x;
+  cv::resize(frame, frame2x, {192, 128}, 0, 0, cv::INTER_NEAREST);
+  cv::imwrite((m.dir / "frame2x.png").string(), frame2x);
+
+  const std::vector<double> from_frame = classifier.probabilities(frame), from_region = classifier.probabilities(region);
+  const std::vector<double> from_2x = classifier.probabilities(frame2x);
+  double same = 0.0, same_2x = 0.0;
+  for (std::size_t k = 0; k < from_frame.size(); ++k) {
+    same = std::max(same, std::abs(from_frame[k] - from_region[k]));
+    same_2x = std::max(same_2x, std::abs(from_2x[k] - from_region[k]));
+  }
+  EXPECT_LT(same, 1e-6) << "the frame's crop is its region";
+  EXPECT_LT(same_2x, 1e-4) << "the 2x frame's crop is its region at 2x";
+
+  const auto r = test::run_command(std::string(kPython) + " " + script().string() + " predict --model " + model.string() + " " +
+                                   (m.dir / "frame.png").string() + " " + (m.dir / "region.png").string() + " " +
+                                   (m.dir / "frame2x.png").string() + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::istringstream lines(r.output);
+  double worst = 0.0;
+  int compared = 0;
+  for (std::string line; std::getline(lines, line); ++compared) {
+    const auto theirs = nlohmann::json::parse(line)["probabilities"].get<std::vector<double>>();
+    ASSERT_EQ(theirs.size(), from_frame.size());
+    for (std::size_t k = 0; k < theirs.size(); ++k) worst = std::max(worst, std::abs(from_frame[k] - theirs[k]));
+  }
+  EXPECT_EQ(compared, 3);
+  EXPECT_LT(worst, 1e-4) << "runtime vs PyTorch on the cropped frame, its region and the 2x frame";
+
+  meta["crop"] = {{"frame", {96, 64}}, {"region", {40, 0, 64, 64}}};  // beyond the frame's right edge
+  write_file_atomic(model / "classifier.json", meta.dump(2));
+  try {
+    track::ToolClassifier::load(model);
+    FAIL() << "a crop outside its frame loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'crop'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ClassifierRuntime, LoadNamesTheMissingOrWrongFile) {
   const auto dir = test::scratch_dir("classifier_errors");
   try {

@@ -42,6 +42,8 @@ struct TrainOptions {
   std::string arch = "small_resnet";
   double zoom = 1.0;   // the augmentation's largest zoom (none: the mount fixes the head's image size)
   double shift = 0.0;  // ... and largest shift, a fraction of the half side (none: and its place)
+  std::string frame;   // the camera's frame size WxH and the render recipe's output.crop X,Y,W,H,
+  std::string crop;    // for classifier.json: the runtime cuts full frames to that square
 };
 
 bool is_image(const fs::path& p) {
@@ -113,6 +115,9 @@ int run_train(const TrainOptions& o) {
     throw Error("--zoom " + fmt::format("{}", o.zoom) + " is outside 1..2; give the augmentation's largest zoom, e.g. 1.1 (1: none).");
   if (!(o.shift >= 0.0 && o.shift <= 0.5))
     throw Error("--shift " + fmt::format("{}", o.shift) + " is outside 0..0.5; give the augmentation's largest shift, e.g. 0.06 (0: none).");
+  if (o.frame.empty() != o.crop.empty())
+    throw Error("--frame and --crop go together: give the camera's frame size and the render recipe's output.crop, "
+                "e.g. --frame 1280x720 --crop 400,240,480,480.");
   if (!o.weights.empty() && !fs::is_regular_file(o.weights))
     throw Error("--weights " + o.weights + " does not exist; give a PyTorch state_dict file (.pth) for --arch.");
   const fs::path script = training_script();
@@ -126,6 +131,7 @@ int run_train(const TrainOptions& o) {
                                    std::to_string(o.threads), "--arch", o.arch, "--width", std::to_string(o.width),
                                    "--zoom", fmt::format("{}", o.zoom), "--shift", fmt::format("{}", o.shift)};
   if (!o.weights.empty()) args.insert(args.end(), {"--weights", o.weights});
+  if (!o.crop.empty()) args.insert(args.end(), {"--frame", o.frame, "--crop", o.crop});
   std::fflush(stdout);
   const int code = run_and_wait(args);
   if (code != 0)
@@ -163,6 +169,9 @@ void register_train(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--shift", options->shift, "Largest shift of the augmentation, a fraction of the half side (0: none)")
       ->capture_default_str();
+  cmd->add_option("--frame", options->frame, "The camera's frame size WxH, with --crop (e.g. 1280x720)");
+  cmd->add_option("--crop", options->crop,
+                  "The render recipe's output.crop X,Y,W,H: the runtime cuts frames of --frame size to it (default: the centre square)");
   cmd->add_option("--weights", options->weights, "PyTorch state_dict for transfer learning (e.g. ImageNet weights of --arch)");
   on_run(cmd, [options] { return run_train(*options); });
 }

@@ -1,6 +1,8 @@
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <optional>
 #include <opencv2/dnn.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -18,6 +20,10 @@ struct ToolClassifier::State {
   std::vector<std::string> labels;
   int input_size = 0;
   cv::Scalar mean, std;
+  // classifier.json's crop: frames of `frame` size (or its aspect) are cut to `region` (the render
+  // recipe's output.crop); other images, and every image without a region, give their centre square.
+  cv::Size frame;
+  std::optional<cv::Rect> region;
 };
 
 namespace {
@@ -39,6 +45,46 @@ cv::Scalar read_triplet(const nlohmann::json& j, const char* key, const std::fil
   if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3)
     throw Error(file.string() + ": '" + key + "' must be a list of 3 numbers (RGB); rewrite it with `ttool train`.");
   return cv::Scalar(j[key][0].get<double>(), j[key][1].get<double>(), j[key][2].get<double>());
+}
+
+// "centre_square", or {"frame": [W, H], "region": [x, y, side, side]} inside that frame.
+void read_crop(const nlohmann::json& meta, const std::filesystem::path& file, cv::Size& frame, std::optional<cv::Rect>& region) {
+  const nlohmann::json& crop = meta.contains("crop") ? meta["crop"] : nlohmann::json();
+  if (crop.is_string() && crop.get<std::string>() == "centre_square") return;
+  const auto pair = [](const nlohmann::json& j, std::size_t n) {
+    if (!j.is_array() || j.size() != n) return false;
+    for (const auto& v : j)
+      if (!v.is_number_integer()) return false;
+    return true;
+  };
+  if (crop.is_object() && crop.contains("frame") && crop.contains("region") && pair(crop["frame"], 2) && pair(crop["region"], 4)) {
+    frame = cv::Size(crop["frame"][0].get<int>(), crop["frame"][1].get<int>());
+    const cv::Rect r(crop["region"][0].get<int>(), crop["region"][1].get<int>(), crop["region"][2].get<int>(),
+                     crop["region"][3].get<int>());
+    if (r.width > 0 && r.width == r.height && r.x >= 0 && r.y >= 0 && r.x + r.width <= frame.width && r.y + r.height <= frame.height) {
+      region = r;
+      return;
+    }
+  }
+  throw Error(file.string() + ": 'crop' must be \"centre_square\" or {\"frame\": [W, H], \"region\": [x, y, side, side]} "
+              "with the square inside the frame; rewrite it with `ttool train` (docs/classifier.md).");
+}
+
+// The square the network sees. A frame of the camera's size is cut to the render recipe's crop,
+// and a frame of its aspect at another resolution (two scales within 1 %) is the same view, so
+// the region scales with it; a render is that crop already. Without a region, or for any other
+// image, the centre square: a 1280x720 onboard frame gives its 720x720 centre, the default
+// recipe's crop. Rounded as train_classifier.py's classifier_square() rounds, kept inside the image.
+cv::Rect classifier_square(cv::Size image, cv::Size frame, const std::optional<cv::Rect>& region) {
+  const double sx = region ? static_cast<double>(image.width) / frame.width : 0.0;
+  const double sy = region ? static_cast<double>(image.height) / frame.height : 0.0;
+  if (region && std::abs(sx - sy) <= 0.01 * sx) {
+    const auto rounded = [](double v) { return static_cast<int>(std::floor(v + 0.5)); };
+    const int side = std::min({rounded(region->width * std::min(sx, sy)), image.width, image.height});
+    return {std::min(rounded(region->x * sx), image.width - side), std::min(rounded(region->y * sy), image.height - side), side, side};
+  }
+  const int side = std::min(image.width, image.height);
+  return {(image.width - side) / 2, (image.height - side) / 2, side, side};
 }
 
 }  // namespace
@@ -64,11 +110,11 @@ ToolClassifier ToolClassifier::load(const std::filesystem::path& path) {
   if (meta.value("format_version", 0) != 1)
     throw Error(meta_path.string() + " has format_version " + meta.value("format_version", nlohmann::json(nullptr)).dump() +
                 "; this ttool reads 1, so retrain with `ttool train`.");
-  if (meta.value("channel_order", "") != "RGB" || meta.value("crop", "") != "centre_square" ||
-      meta.value("resize", "") != "area" || meta.value("output", "") != "softmax")
+  if (meta.value("channel_order", "") != "RGB" || meta.value("resize", "") != "area" || meta.value("output", "") != "softmax")
     throw Error(meta_path.string() +
-                " asks for a preprocessing this runtime does not do; it needs RGB, centre_square, area and softmax (docs/classifier.md).");
+                " asks for a preprocessing this runtime does not do; it needs RGB, area and softmax (docs/classifier.md).");
   auto state = std::make_unique<State>();
+  read_crop(meta, meta_path, state->frame, state->region);
   state->input_size = meta.value("input_size", 0);
   if (state->input_size < 16 || state->input_size > 1024)
     throw Error(meta_path.string() + ": input_size must be 16..1024 px; rewrite it with `ttool train`.");
@@ -95,9 +141,8 @@ ToolClassifier ToolClassifier::load(const std::filesystem::path& path) {
 cv::Mat ToolClassifier::preprocess(const cv::Mat& bgr) const {
   if (bgr.empty() || bgr.type() != CV_8UC3)
     throw Error("the classifier needs an 8-bit, 3-channel BGR image; convert the frame with cv::cvtColor first.");
-  // The renderer's classifier crop: a 1280x720 onboard frame gives its 720x720 centre.
-  const int side = std::min(bgr.cols, bgr.rows);
-  const cv::Rect square((bgr.cols - side) / 2, (bgr.rows - side) / 2, side, side);
+  const cv::Rect square = classifier_square(bgr.size(), state_->frame, state_->region);
+  const int side = square.width;
   cv::Mat resized;
   if (side == state_->input_size)
     resized = bgr(square);

@@ -26,12 +26,13 @@ class ToolClassifier {
   ToolClassifier& operator=(ToolClassifier&&) noexcept;
 
   // Every label with its probability, most probable first (ties: labels.txt order). `bgr` is
-  // CV_8UC3 of any size: its centre square is resized to the network input.
+  // CV_8UC3 of any size: its centre square, or for a camera frame the square classifier.json's
+  // crop names, is resized to the network input.
   std::vector<RankedTool> rank(const cv::Mat& bgr) const;
   // The softmax output in labels.txt order.
   std::vector<double> probabilities(const cv::Mat& bgr) const;
 
-  // The network input: the centre square, area-resized, RGB, ImageNet-normalised, NCHW float.
+  // The network input: that square, area-resized, RGB, ImageNet-normalised, NCHW float.
   cv::Mat preprocess(const cv::Mat& bgr) const;
 
   const std::vector<std::string>& labels() const;
