@@ -5,6 +5,7 @@
 // typologies with two sizes, classifier alone against classifier plus the contour fit. Ends with
 // the prediction on the real onboard frame. Every stage is cached (--resume, an existing model).
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 #include <yaml-cpp/yaml.h>
@@ -45,6 +47,7 @@ struct Options {
   int epochs = 15;
   int size = 96;
   int render_side = kRecipeSide;  // the training and evaluation renders' side
+  std::string crop;               // X,Y,W,H of the 1280x720 frame the sets are rendered from (empty: the recipes')
   int width = 16;  // small_resnet's first-stage channels
   std::string arch = "small_resnet";
   std::string zoom = "1", shift = "0";  // the training augmentation's largest zoom and shift
@@ -85,25 +88,45 @@ void split_hdri(const fs::path& real, const fs::path& cache) {
 
 // The recipe at another image side, written into the cache. A larger network input needs
 // larger renders: upscaled 96 px renders hold no more of the chain bar's head than before.
-fs::path recipe_at_side(const fs::path& recipe, int side, const fs::path& cache) {
-  if (side == kRecipeSide) return recipe;
+// The suffix of the cache folders of sets rendered at another side or from another crop.
+std::string set_suffix(int side, const std::vector<int>& crop) {
+  std::string suffix = side == kRecipeSide ? "" : "_s" + std::to_string(side);
+  if (!crop.empty()) suffix += fmt::format("_c{}_{}_{}", crop[0], crop[1], crop[2]);
+  return suffix;
+}
+
+// X,Y,W,H -> four numbers, a square inside the 1280x720 frame; empty stays empty.
+std::vector<int> parse_crop(const std::string& text) {
+  if (text.empty()) return {};
+  std::vector<int> v;
+  std::stringstream in(text);
+  for (std::string part; std::getline(in, part, ',');) v.push_back(std::atoi(part.c_str()));
+  if (v.size() != 4 || v[2] <= 0 || v[2] != v[3] || v[0] < 0 || v[1] < 0 || v[0] + v[2] > 1280 || v[1] + v[3] > 720)
+    throw Error("--crop " + text + " is not a square X,Y,W,H inside the 1280x720 frame; give e.g. 400,240,480,480.");
+  return v;
+}
+
+fs::path recipe_at_side(const fs::path& recipe, int side, const std::vector<int>& crop, const fs::path& cache) {
+  if (side == kRecipeSide && crop.empty()) return recipe;
   YAML::Emitter out;
   try {
     YAML::Node node = YAML::LoadFile(recipe.string());
     node["output"]["size"] = std::vector<int>{side, side};
+    if (!crop.empty()) node["output"]["crop"] = crop;
     out << node;
   } catch (const YAML::Exception& e) {
     throw Error(recipe.string() + " cannot be read as YAML (" + e.what() + "); restore it from the ttool sources.");
   }
-  const fs::path copy = cache / (recipe.stem().string() + "_s" + std::to_string(side) + ".yaml");
+  const fs::path copy = cache / (recipe.stem().string() + set_suffix(side, crop) + ".yaml");
   write_file_atomic(copy, std::string("# ") + recipe.string() + " at " + std::to_string(side) + "x" + std::to_string(side) +
-                              ", written by ttool_classify_bench --render-side\n" + out.c_str() + "\n");
+                              (crop.empty() ? "" : fmt::format(" from the crop {},{},{},{}", crop[0], crop[1], crop[2], crop[3])) +
+                              ", written by ttool_classify_bench\n" + out.c_str() + "\n");
   return copy;
 }
 
 // The cache folder of a rendered set: the recipes' own sets keep their old names.
-fs::path set_folder(const fs::path& cache, const std::string& set, int side) {
-  return cache / (side == kRecipeSide ? set : set + "_s" + std::to_string(side));
+fs::path set_folder(const fs::path& cache, const std::string& set, int side, const std::vector<int>& crop) {
+  return cache / (set + set_suffix(side, crop));
 }
 
 struct Sample {
@@ -144,16 +167,17 @@ std::vector<Sample> eval_samples(const fs::path& set) {
   return out;
 }
 
-// The TTool camera as the classifier recipes render through it: the centre 720x720, resized
-// (side 0: the full 1280x720 frame).
-Camera classifier_camera(const fs::path& real, int side) {
+// The TTool camera as the classifier recipes render through it: the centre 720x720 or `crop`,
+// resized (side 0: the full 1280x720 frame).
+Camera classifier_camera(const fs::path& real, int side, const std::vector<int>& crop = {}) {
   const fs::path file = real / "ttool/calibration_orange_A_1280_720_r.yml";
   const Camera full = fs::exists(file) ? read_opencv_camera_yaml(file)
                                        : Camera::radial_tangential(1280, 720, 561.79718862595769, 561.46049053435411, 643.49424059711373,
                                                                    344.30617832682464,
                                                                    {-0.24776321654659408, 0.074589742789025762, 0.00020010415733276928,
                                                                     0.00023476155179987635, -0.010510058960990047});
-  return side > 0 ? full.cropped(280, 0, 720, 720).resized(side, side) : full;
+  if (side <= 0) return full;
+  return (crop.empty() ? full.cropped(280, 0, 720, 720) : full.cropped(crop[0], crop[1], crop[2], crop[3])).resized(side, side);
 }
 
 // The recipes' nominal mount (classifier.mount): the bit's chuck end at (0, 75, 25) mm in the
@@ -256,11 +280,12 @@ int run_benchmark(const Options& o) {
 
   // 1. Render (resumable).
   const auto t_render = std::chrono::steady_clock::now();
-  const fs::path train_set = set_folder(cache, "train", o.render_side), eval_set = set_folder(cache, "eval", o.render_side);
-  run(exe + " render --recipe " + recipe_at_side(bench_dir + "train_set.yaml", o.render_side, cache).string() + " --library " +
+  const std::vector<int> crop = parse_crop(o.crop);
+  const fs::path train_set = set_folder(cache, "train", o.render_side, crop), eval_set = set_folder(cache, "eval", o.render_side, crop);
+  run(exe + " render --recipe " + recipe_at_side(bench_dir + "train_set.yaml", o.render_side, crop, cache).string() + " --library " +
       o.library + " --out " + train_set.string() + " --count " + std::to_string(o.train_count) + " --threads " +
       std::to_string(o.threads) + " --resume");
-  run(exe + " render --recipe " + recipe_at_side(bench_dir + "eval_set.yaml", o.render_side, cache).string() + " --library " +
+  run(exe + " render --recipe " + recipe_at_side(bench_dir + "eval_set.yaml", o.render_side, crop, cache).string() + " --library " +
       o.library + " --out " + eval_set.string() + " --count " + std::to_string(o.eval_count) + " --threads " +
       std::to_string(o.threads) + " --resume");
   std::printf("render (this run, cached frames skipped): %.0f s\n",
@@ -270,12 +295,14 @@ int run_benchmark(const Options& o) {
   const fs::path model = cache / ("model_" + std::to_string(o.train_count) + "_e" + std::to_string(o.epochs) + "_s" +
                                   std::to_string(o.size) + (o.width == 16 ? "" : "_w" + std::to_string(o.width)) +
                                   (o.render_side == kRecipeSide ? "" : "_r" + std::to_string(o.render_side)) +
+                                  (crop.empty() ? "" : fmt::format("_c{}_{}_{}", crop[0], crop[1], crop[2])) +
                                   "_z" + o.zoom + "_t" + o.shift +
                                   (o.arch == "small_resnet" ? "" : "_" + o.arch));
   if (!fs::is_regular_file(model / "model.onnx"))
     run(exe + " train --data " + train_set.string() + " --library " + o.library + " --out " + model.string() +
         " --epochs " + std::to_string(o.epochs) + " --size " + std::to_string(o.size) + " --width " + std::to_string(o.width) +
-        " --zoom " + o.zoom + " --shift " + o.shift + " --arch " + o.arch + " --threads " + std::to_string(o.threads));
+        " --zoom " + o.zoom + " --shift " + o.shift + " --arch " + o.arch + " --threads " + std::to_string(o.threads) +
+        (crop.empty() ? "" : " --frame 1280x720 --crop " + o.crop));
   const nlohmann::json report = nlohmann::json::parse(read_file(model / "per_class_accuracy.json"));
   std::printf("training: %d images (%d validation, split by scene), %d epochs, %.0f s; validation top-1 %.2f%%\n",
               report["train_images"].get<int>(), report["val_images"].get<int>(), o.epochs,
@@ -327,7 +354,7 @@ int run_benchmark(const Options& o) {
   if (o.fit_sets != "full")
     print_size_tally("the " + std::to_string(o.render_side) + "x" + std::to_string(o.render_side) +
                          " evaluation set, upscaled to 384x384 for the fit",
-                     tally_sizes(samples, rankings, library, multi, classifier_camera(real, 384), 384, o.refine_frames, o.fit, nullptr));
+                     tally_sizes(samples, rankings, library, multi, classifier_camera(real, 384, crop), 384, o.refine_frames, o.fit, nullptr));
   // (b) Full 1280x720 frames of the multi-size tools, as `ttool track --classifier` sees them:
   // the classifier crops the centre square itself, the fit runs on the whole frame.
   if (o.size_count > 0 && o.fit_sets != "eval") {
@@ -367,6 +394,7 @@ int main(int argc, char** argv) {
   app.add_option("--render-side", o.render_side, "Side of the training and evaluation renders, px (other than 96: own cache folders)")
       ->capture_default_str()
       ->check(CLI::Range(16, 1024));
+  app.add_option("--crop", o.crop, "X,Y,W,H: render the sets from this square of the 1280x720 frame (default: the recipes' centre 280,0,720,720)");
   app.add_option("--width", o.width, "small_resnet's first-stage channels (16: 0.31 M parameters, 32: 1.2 M)")->capture_default_str();
   app.add_option("--arch", o.arch, "Network (ttool train --arch)")->capture_default_str();
   app.add_option("--zoom", o.zoom, "Training augmentation's largest zoom (ttool train --zoom)")->capture_default_str();
