@@ -237,12 +237,13 @@ def collect_samples(root, library):
     return classes, train, val
 
 
-def load_pixels(samples, size):
-    """Decodes every image once, at the network size, as uint8 (augmentations run on these)."""
+def load_pixels(samples, size, crop):
+    """Decodes every image once, cut as the runtime cuts it and at the network size, as uint8
+    (augmentations run on these). Renders are the recipe's crop already and are taken whole."""
     out = torch.empty((len(samples), 3, size, size), dtype=torch.uint8)
     for i, (path, _, _) in enumerate(samples):
         with Image.open(path) as im:
-            im, side = classifier_square(im.convert("RGB"), "centre_square")  # renders are the crop already
+            im, side = classifier_square(im.convert("RGB"), crop)
             if side != size:
                 im = im.resize((size, size), Image.BOX)
             out[i] = torch.from_numpy(np.asarray(im).copy()).permute(2, 0, 1)
@@ -392,9 +393,9 @@ def train(args):
     os.makedirs(args.out, exist_ok=True)
 
     started = time.time()
-    train_pixels = load_pixels(train_samples, args.size)
+    train_pixels = load_pixels(train_samples, args.size, crop)
     train_labels = torch.tensor([s[1] for s in train_samples])
-    val_pixels = load_pixels(val_samples, args.size) if val_samples else None
+    val_pixels = load_pixels(val_samples, args.size, crop) if val_samples else None
     val_labels = torch.tensor([s[1] for s in val_samples]) if val_samples else None
     net = build_network(args.arch, len(classes), args.width)
     transfer = None

@@ -86,8 +86,6 @@ void split_hdri(const fs::path& real, const fs::path& cache) {
   setenv("TTOOL_REAL_DATA", real.c_str(), 1);
 }
 
-// The recipe at another image side, written into the cache. A larger network input needs
-// larger renders: upscaled 96 px renders hold no more of the chain bar's head than before.
 // The suffix of the cache folders of sets rendered at another side or from another crop.
 std::string set_suffix(int side, const std::vector<int>& crop) {
   std::string suffix = side == kRecipeSide ? "" : "_s" + std::to_string(side);
@@ -106,6 +104,8 @@ std::vector<int> parse_crop(const std::string& text) {
   return v;
 }
 
+// The recipe at another image side or crop, written into the cache. A larger network input needs
+// larger renders: upscaled 96 px renders hold no more of the chain bar's head than before.
 fs::path recipe_at_side(const fs::path& recipe, int side, const std::vector<int>& crop, const fs::path& cache) {
   if (side == kRecipeSide && crop.empty()) return recipe;
   YAML::Emitter out;
