@@ -464,7 +464,7 @@ def train(args):
     os.replace(os.path.join(args.out, "model.pt.tmp"), os.path.join(args.out, "model.pt"))
     write_text_atomic(os.path.join(args.out, "labels.txt"), "".join(c + "\n" for c in classes))
     meta = {"format_version": FORMAT_VERSION, "arch": args.arch, "width": args.width, "input_size": args.size,
-            "channel_order": "RGB", "crop": crop, "resize": "area", "mean": IMAGENET_MEAN,
+            "channel_order": "RGB", "crop": crop, "flip_average": True, "resize": "area", "mean": IMAGENET_MEAN,
             "std": IMAGENET_STD, "output": "softmax", "labels": "labels.txt", "model": "model.onnx"}
     write_text_atomic(os.path.join(args.out, "classifier.json"), json.dumps(meta, indent=2) + "\n")
     write_text_atomic(os.path.join(args.out, "train_log.jsonl"), "".join(line + "\n" for line in log_lines))
@@ -498,15 +498,19 @@ def predict(args):
     net, ckpt = load_trained(args.model)
     # The crop the runtime applies is classifier.json's, so the reference reads the same file.
     meta_path = os.path.join(args.model, "classifier.json")
-    crop = "centre_square"
+    meta = {}
     if os.path.isfile(meta_path):
         with open(meta_path) as f:
-            crop = json.load(f).get("crop", "centre_square")
+            meta = json.load(f)
+    crop, flip_average = meta.get("crop", "centre_square"), meta.get("flip_average", False)
     for path in args.images:
         with Image.open(path) as im:
             x = preprocess(im.convert("RGB"), ckpt["size"], crop).unsqueeze(0)
         with torch.no_grad():
-            p = F.softmax(net(x), dim=1)[0].double().tolist()
+            p = F.softmax(net(x), dim=1)[0].double()
+            if flip_average:
+                p = 0.5 * (p + F.softmax(net(torch.flip(x, [3])), dim=1)[0].double())
+            p = p.tolist()
         print(json.dumps({"image": path, "probabilities": p}))
 
 

@@ -171,7 +171,7 @@ TEST(ClassifierRuntime, OpenCvDnnGivesPyTorchsProbabilitiesWithin1e4) {
 
 // A camera frame is cut to the render recipe's crop (classifier.json "crop": frame and region),
 // by the runtime and by the training program's reference alike; a render, which is that crop
-// already, is taken whole.
+// already, is taken whole. And flip_average averages the image with its mirror.
 TEST(ClassifierRuntime, AFrameIsCutToTheRecipesCropAsTheReferenceCutsIt) {
   REQUIRE_TORCH();
   const TinyModel& m = tiny_model();
@@ -223,6 +223,26 @@ TEST(ClassifierRuntime, AFrameIsCutToTheRecipesCropAsTheReferenceCutsIt) {
   }
   EXPECT_EQ(compared, 3);
   EXPECT_LT(worst, 1e-4) << "runtime vs PyTorch on the cropped frame, its region and the 2x frame";
+
+  // flip_average (written by `ttool train`): the mean of the image's and its mirror's probabilities.
+  ASSERT_TRUE(meta.value("flip_average", false));
+  meta["flip_average"] = false;
+  write_file_atomic(model / "classifier.json", meta.dump(2));
+  const track::ToolClassifier single = track::ToolClassifier::load(model);
+  cv::Mat mirrored;
+  cv::flip(region, mirrored, 1);
+  const std::vector<double> plain = single.probabilities(region), of_mirror = single.probabilities(mirrored);
+  double averaged = 0.0, changed = 0.0;
+  for (std::size_t k = 0; k < plain.size(); ++k) {
+    averaged = std::max(averaged, std::abs(from_region[k] - 0.5 * (plain[k] + of_mirror[k])));
+    changed = std::max(changed, std::abs(from_region[k] - plain[k]));
+  }
+  EXPECT_LT(averaged, 1e-6) << "flip_average is the mean over the image and its mirror";
+  EXPECT_GT(changed, 1e-6) << "the mirror's probabilities differ, so the test can tell";
+  meta["flip_average"] = 1;
+  write_file_atomic(model / "classifier.json", meta.dump(2));
+  EXPECT_THROW(track::ToolClassifier::load(model), Error) << "flip_average must be a boolean";
+  meta["flip_average"] = true;
 
   meta["crop"] = {{"frame", {96, 64}}, {"region", {40, 0, 64, 64}}};  // beyond the frame's right edge
   write_file_atomic(model / "classifier.json", meta.dump(2));

@@ -24,6 +24,10 @@ struct ToolClassifier::State {
   // recipe's output.crop); other images, and every image without a region, give their centre square.
   cv::Size frame;
   std::optional<cv::Rect> region;
+  // classifier.json's flip_average: the probabilities are the mean of the image's and its
+  // mirror's (the training flips images left-right, and the onboard view is symmetric about
+  // its vertical axis).
+  bool flip_average = false;
 };
 
 namespace {
@@ -115,6 +119,9 @@ ToolClassifier ToolClassifier::load(const std::filesystem::path& path) {
                 " asks for a preprocessing this runtime does not do; it needs RGB, area and softmax (docs/classifier.md).");
   auto state = std::make_unique<State>();
   read_crop(meta, meta_path, state->frame, state->region);
+  if (meta.contains("flip_average") && !meta["flip_average"].is_boolean())
+    throw Error(meta_path.string() + ": 'flip_average' must be true or false; rewrite it with `ttool train`.");
+  state->flip_average = meta.value("flip_average", false);
   state->input_size = meta.value("input_size", 0);
   if (state->input_size < 16 || state->input_size > 1024)
     throw Error(meta_path.string() + ": input_size must be 16..1024 px; rewrite it with `ttool train`.");
@@ -162,11 +169,27 @@ cv::Mat ToolClassifier::preprocess(const cv::Mat& bgr) const {
 }
 
 std::vector<double> ToolClassifier::probabilities(const cv::Mat& bgr) const {
-  state_->net.setInput(preprocess(bgr));
-  const cv::Mat out = state_->net.forward();
-  const cv::Mat flat = out.reshape(1, 1);
-  std::vector<double> p(flat.cols);
-  for (int i = 0; i < flat.cols; ++i) p[i] = flat.at<float>(0, i);
+  const cv::Mat blob = preprocess(bgr);
+  std::vector<double> p;
+  const auto add = [&](const cv::Mat& input, double weight) {
+    state_->net.setInput(input);
+    const cv::Mat flat = state_->net.forward().reshape(1, 1);
+    p.resize(static_cast<std::size_t>(flat.cols), 0.0);
+    for (int i = 0; i < flat.cols; ++i) p[static_cast<std::size_t>(i)] += weight * flat.at<float>(0, i);
+  };
+  if (!state_->flip_average) {
+    add(blob, 1.0);
+    return p;
+  }
+  cv::Mat mirrored(blob.dims, blob.size.p, CV_32F);
+  const int size = state_->input_size;
+  for (int c = 0; c < 3; ++c) {
+    const cv::Mat plane(size, size, CV_32F, const_cast<float*>(blob.ptr<float>(0, c)));
+    cv::Mat out(size, size, CV_32F, mirrored.ptr<float>(0, c));
+    cv::flip(plane, out, 1);
+  }
+  add(blob, 0.5);
+  add(mirrored, 0.5);
   return p;
 }
 
