@@ -169,7 +169,7 @@ cv::Mat ToolClassifier::preprocess(const cv::Mat& bgr) const {
 }
 
 std::vector<double> ToolClassifier::probabilities(const cv::Mat& bgr) const {
-  const cv::Mat blob = preprocess(bgr);
+  cv::Mat blob = preprocess(bgr);
   std::vector<double> p;
   const auto add = [&](const cv::Mat& input, double weight) {
     state_->net.setInput(input);
@@ -184,7 +184,7 @@ std::vector<double> ToolClassifier::probabilities(const cv::Mat& bgr) const {
   cv::Mat mirrored(blob.dims, blob.size.p, CV_32F);
   const int size = state_->input_size;
   for (int c = 0; c < 3; ++c) {
-    const cv::Mat plane(size, size, CV_32F, const_cast<float*>(blob.ptr<float>(0, c)));
+    const cv::Mat plane(size, size, CV_32F, blob.ptr<float>(0, c));
     cv::Mat out(size, size, CV_32F, mirrored.ptr<float>(0, c));
     cv::flip(plane, out, 1);
   }
