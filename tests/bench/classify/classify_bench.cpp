@@ -86,11 +86,14 @@ void split_hdri(const fs::path& real, const fs::path& cache) {
   setenv("TTOOL_REAL_DATA", real.c_str(), 1);
 }
 
+// The name part of sets and models made from another crop (empty for the recipes' own).
+std::string crop_suffix(const std::vector<int>& crop) {
+  return crop.empty() ? "" : fmt::format("_c{}_{}_{}", crop[0], crop[1], crop[2]);
+}
+
 // The suffix of the cache folders of sets rendered at another side or from another crop.
 std::string set_suffix(int side, const std::vector<int>& crop) {
-  std::string suffix = side == kRecipeSide ? "" : "_s" + std::to_string(side);
-  if (!crop.empty()) suffix += fmt::format("_c{}_{}_{}", crop[0], crop[1], crop[2]);
-  return suffix;
+  return (side == kRecipeSide ? "" : "_s" + std::to_string(side)) + crop_suffix(crop);
 }
 
 // X,Y,W,H -> four numbers, a square inside the 1280x720 frame; empty stays empty.
@@ -295,7 +298,7 @@ int run_benchmark(const Options& o) {
   const fs::path model = cache / ("model_" + std::to_string(o.train_count) + "_e" + std::to_string(o.epochs) + "_s" +
                                   std::to_string(o.size) + (o.width == 16 ? "" : "_w" + std::to_string(o.width)) +
                                   (o.render_side == kRecipeSide ? "" : "_r" + std::to_string(o.render_side)) +
-                                  (crop.empty() ? "" : fmt::format("_c{}_{}_{}", crop[0], crop[1], crop[2])) +
+                                  crop_suffix(crop) +
                                   "_z" + o.zoom + "_t" + o.shift +
                                   (o.arch == "small_resnet" ? "" : "_" + o.arch));
   if (!fs::is_regular_file(model / "model.onnx"))

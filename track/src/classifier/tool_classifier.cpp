@@ -55,13 +55,13 @@ cv::Scalar read_triplet(const nlohmann::json& j, const char* key, const std::fil
 void read_crop(const nlohmann::json& meta, const std::filesystem::path& file, cv::Size& frame, std::optional<cv::Rect>& region) {
   const nlohmann::json& crop = meta.contains("crop") ? meta["crop"] : nlohmann::json();
   if (crop.is_string() && crop.get<std::string>() == "centre_square") return;
-  const auto pair = [](const nlohmann::json& j, std::size_t n) {
+  const auto integers = [](const nlohmann::json& j, std::size_t n) {
     if (!j.is_array() || j.size() != n) return false;
     for (const auto& v : j)
       if (!v.is_number_integer()) return false;
     return true;
   };
-  if (crop.is_object() && crop.contains("frame") && crop.contains("region") && pair(crop["frame"], 2) && pair(crop["region"], 4)) {
+  if (crop.is_object() && crop.contains("frame") && crop.contains("region") && integers(crop["frame"], 2) && integers(crop["region"], 4)) {
     frame = cv::Size(crop["frame"][0].get<int>(), crop["frame"][1].get<int>());
     const cv::Rect r(crop["region"][0].get<int>(), crop["region"][1].get<int>(), crop["region"][2].get<int>(),
                      crop["region"][3].get<int>());
