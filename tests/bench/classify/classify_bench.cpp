@@ -42,12 +42,14 @@ constexpr int kRecipeSide = 96;
 
 struct Options {
   std::string library;
-  int train_count = 5500;
+  // The defaults are the measured set-up of docs/benchmarks.md (Classifier, session 17).
+  int train_count = 22000;
   int eval_count = 1100;
-  int epochs = 15;
-  int size = 96;
-  int render_side = kRecipeSide;  // the training and evaluation renders' side
-  std::string crop;               // X,Y,W,H of the 1280x720 frame the sets are rendered from (empty: the recipes')
+  int epochs = 20;
+  int size = 128;
+  int render_side = 128;  // the training and evaluation renders' side
+  // X,Y,W,H of the 1280x720 frame the sets are rendered from ("recipe": the recipes' centre square).
+  std::string crop = "400,240,480,480";
   int width = 16;  // small_resnet's first-stage channels
   std::string arch = "small_resnet";
   std::string zoom = "1", shift = "0";  // the training augmentation's largest zoom and shift
@@ -96,14 +98,14 @@ std::string set_suffix(int side, const std::vector<int>& crop) {
   return (side == kRecipeSide ? "" : "_s" + std::to_string(side)) + crop_suffix(crop);
 }
 
-// X,Y,W,H -> four numbers, a square inside the 1280x720 frame; empty stays empty.
+// X,Y,W,H -> four numbers, a square inside the 1280x720 frame; "recipe" gives none.
 std::vector<int> parse_crop(const std::string& text) {
-  if (text.empty()) return {};
+  if (text == "recipe") return {};
   std::vector<int> v;
   std::stringstream in(text);
   for (std::string part; std::getline(in, part, ',');) v.push_back(std::atoi(part.c_str()));
   if (v.size() != 4 || v[2] <= 0 || v[2] != v[3] || v[0] < 0 || v[1] < 0 || v[0] + v[2] > 1280 || v[1] + v[3] > 720)
-    throw Error("--crop " + text + " is not a square X,Y,W,H inside the 1280x720 frame; give e.g. 400,240,480,480.");
+    throw Error("--crop " + text + " is not a square X,Y,W,H inside the 1280x720 frame; give e.g. 400,240,480,480, or recipe.");
   return v;
 }
 
@@ -397,7 +399,8 @@ int main(int argc, char** argv) {
   app.add_option("--render-side", o.render_side, "Side of the training and evaluation renders, px (other than 96: own cache folders)")
       ->capture_default_str()
       ->check(CLI::Range(16, 1024));
-  app.add_option("--crop", o.crop, "X,Y,W,H: render the sets from this square of the 1280x720 frame (default: the recipes' centre 280,0,720,720)");
+  app.add_option("--crop", o.crop, "X,Y,W,H: render the sets from this square of the 1280x720 frame; recipe: the recipes' centre 280,0,720,720")
+      ->capture_default_str();
   app.add_option("--width", o.width, "small_resnet's first-stage channels (16: 0.31 M parameters, 32: 1.2 M)")->capture_default_str();
   app.add_option("--arch", o.arch, "Network (ttool train --arch)")->capture_default_str();
   app.add_option("--zoom", o.zoom, "Training augmentation's largest zoom (ttool train --zoom)")->capture_default_str();
