@@ -163,12 +163,16 @@ def parse_crop(frame, region):
     return {"frame": [fw, fh], "region": [x, y, w, h]}
 
 
+def network_square(image, size, crop):
+    """classifier_square(), resized to size x size with an area filter: the pixels the network sees."""
+    image, side = classifier_square(image, crop)
+    return image if side == size else image.resize((size, size), Image.BOX)
+
+
 def preprocess(image, size, crop="centre_square"):
     """PIL RGB image -> normalised 3xHxW float tensor, exactly as the C++ runtime does it:
-    classifier_square(), resized to size x size with an area filter, ImageNet mean and std."""
-    image, side = classifier_square(image, crop)
-    if side != size:
-        image = image.resize((size, size), Image.BOX)
+    network_square(), ImageNet mean and std."""
+    image = network_square(image, size, crop)
     x = torch.from_numpy(np.asarray(image, dtype=np.float32).copy()).permute(2, 0, 1) / 255.0
     return T.functional.normalize(x, IMAGENET_MEAN, IMAGENET_STD)
 
@@ -243,9 +247,7 @@ def load_pixels(samples, size, crop):
     out = torch.empty((len(samples), 3, size, size), dtype=torch.uint8)
     for i, (path, _, _) in enumerate(samples):
         with Image.open(path) as im:
-            im, side = classifier_square(im.convert("RGB"), crop)
-            if side != size:
-                im = im.resize((size, size), Image.BOX)
+            im = network_square(im.convert("RGB"), size, crop)
             out[i] = torch.from_numpy(np.asarray(im).copy()).permute(2, 0, 1)
     return out
 

@@ -188,7 +188,7 @@ TEST(ClassifierRuntime, AFrameIsCutToTheRecipesCropAsTheReferenceCutsIt) {
   std::mt19937 rng(11);
   cv::Mat region;
   cv::resize(synthetic_image(0, rng), region, {64, 64}, 0, 0, cv::INTER_NEAREST);
-  cv::Mat frame(64, 96, CV_8UC3, cv::Scalar(240, 240, 240));
+  cv::Mat frame(64, 96, CV_8UC3);
   cv::randu(frame, cv::Scalar::all(0), cv::Scalar::all(255));
   region.copyTo(frame(cv::Rect(30, 0, 64, 64)));
   cv::imwrite((m.dir / "frame.png").string(), frame);

@@ -361,7 +361,7 @@ int run_benchmark(const Options& o) {
                          " evaluation set, upscaled to 384x384 for the fit",
                      tally_sizes(samples, rankings, library, multi, classifier_camera(real, 384, crop), 384, o.refine_frames, o.fit, nullptr));
   // (b) Full 1280x720 frames of the multi-size tools, as `ttool track --classifier` sees them:
-  // the classifier crops the centre square itself, the fit runs on the whole frame.
+  // the classifier cuts them to its classifier.json crop itself, the fit runs on the whole frame.
   if (o.size_count > 0 && o.fit_sets != "eval") {
     std::FILE* fit_log = o.fit_log.empty() ? nullptr : std::fopen(o.fit_log.c_str(), "w");
     if (fit_log) std::fprintf(fit_log, "image,truth,candidate,probability,fit_score,moved_x_mm,moved_y_mm,moved_z_mm,turned_deg\n");
