@@ -223,7 +223,8 @@ int run(int argc, char** argv) {
                "start pose");
   app.add_flag("--restart-at-truth", restart_at_truth,
                "Diagnosis: every frame after the first starts from its ground truth, which measures the refiner's accuracy "
-               "apart from following the motion");
+               "apart from following the motion. Each start is a pose given from outside: the mount is forgotten and the "
+               "lock-on searches around it, so add --set acquisition_hypotheses=1 to refine from the truth alone");
   CLI11_PARSE(app, argc, argv);
 
   const fs::path real = fs::weakly_canonical(real_data);
