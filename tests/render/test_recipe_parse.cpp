@@ -109,6 +109,8 @@ TEST(RecipeParse, WrongValuesNameFileLineAndKey) {
       {"output:\n  format: tiff\n", ":5:", "output.format"},
       {"output:\n  crop: [0, 0, 100, 10]\n", ":5:", "output.crop"},
       {"classifier:\n  mount:\n    chuck_mm: [1, 2]\n", ":6:", "classifier.mount.chuck_mm"},
+      {"classifier:\n  mount:\n    fixed_typologies: chain_saw_blade\n", ":6:", "classifier.mount.fixed_typologies"},
+      {"classifier:\n  mount:\n    fixed_roll_deg: [120, 60]\n", ":6:", "classifier.mount.fixed_roll_deg"},
       {"classifier:\n  augment:\n    blur_probability: 2\n", ":6:", "classifier.augment.blur_probability"},
       {"tools: [Bad-Id]\n", ":4:", "tools"},
       {"capture:\n  board: b.yaml\n", ":4:", "capture"},  // another kind's section

@@ -2,6 +2,7 @@
 #include "ttool/render/recipe_frame.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <memory>
@@ -21,6 +22,19 @@ namespace ttool::render {
 bool RecipeTool::is_disc() const {
   const Eigen::Vector3d extent = bounds.sizes();
   return extent.z() < 0.5 * std::max(extent.x(), extent.y());
+}
+
+void check_fixed_typologies(const Recipe& recipe, std::vector<std::string> known) {
+  const ToolMount& mount = recipe.kind == RecipeKind::sequence ? recipe.sequence.mount : recipe.classifier.mount;
+  std::sort(known.begin(), known.end());
+  known.erase(std::unique(known.begin(), known.end()), known.end());
+  for (const std::string& typology : mount.fixed_typologies) {
+    if (!std::binary_search(known.begin(), known.end(), typology)) {
+      throw Error(fmt::format("the recipe {} lists '{}' in mount.fixed_typologies, which is no known typology; fix the "
+                              "spelling (known: {}).",
+                              recipe.file.string(), typology, fmt::join(known, ", ")));
+    }
+  }
 }
 
 std::vector<RecipeTool> load_recipe_tools(const Recipe& recipe, const ToolLibrary& library) {

@@ -137,6 +137,20 @@ ToolMount read_mount(MapReader m, const ToolMount& d) {
   mount.jitter_mm = m.number("jitter_mm", d.jitter_mm, 0.0, 100.0);
   mount.jitter_deg = m.number("jitter_deg", d.jitter_deg, 0.0, 30.0);
   mount.spin_deg = m.range("spin_deg", d.spin_deg, -360.0, 720.0);
+  if (m.has("fixed_typologies")) {
+    const YAML::Node list = m.node("fixed_typologies");
+    if (!list.IsSequence()) m.fail("fixed_typologies", "expected a list of typologies, e.g. [chain_saw_blade, saber_saw_blade]");
+    mount.fixed_typologies.clear();
+    for (const auto& t : list) {
+      if (!t.IsScalar() || t.Scalar().empty()) {
+        m.fail_at(t, "fixed_typologies", "every entry must be a typology name (see `ttool library list`)");
+      }
+      mount.fixed_typologies.push_back(t.Scalar());
+    }
+  } else {
+    m.node("fixed_typologies");
+  }
+  mount.fixed_roll_deg = m.range("fixed_roll_deg", d.fixed_roll_deg, -360.0, 720.0);
   m.finish();
   return mount;
 }

@@ -1,4 +1,5 @@
 // Tool finishes, timber, floors, clutter (workshop and table) and the chuck: the things around the tool head.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <utility>
@@ -232,7 +233,8 @@ Eigen::Isometry3d look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& tar
 }
 
 Eigen::Isometry3d camera_from_mounted_tool(const ToolMount& mount, const RecipeTool& tool, RecipeRandom& rng) {
-  const double spin = rng.uniform(mount.spin_deg) * M_PI / 180.0;
+  // One draw either way, so listing a typology as fixed leaves every other tool's images as they were.
+  const double spin = rng.uniform(mount.holds_fixed(tool.typology) ? mount.fixed_roll_deg : mount.spin_deg) * M_PI / 180.0;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   if (tool.is_disc()) {
     pose.translation() = mount.disc_centre_mm;
@@ -254,3 +256,11 @@ Eigen::Isometry3d camera_from_mounted_tool(const ToolMount& mount, const RecipeT
 }
 
 }  // namespace ttool::render::recipe_detail
+
+namespace ttool::render {
+
+bool ToolMount::holds_fixed(const std::string& typology) const {
+  return std::find(fixed_typologies.begin(), fixed_typologies.end(), typology) != fixed_typologies.end();
+}
+
+}  // namespace ttool::render

@@ -61,6 +61,7 @@ SequencePlan plan_sequence(const Recipe& recipe, const RecipeTool& tool, int sce
   const double visible = plan.feed_in_camera.length - chuck_grip_mm(tool);
   plan.penetration = std::min(rng.uniform(s.penetration) * plan.feed_in_camera.length, visible);
   plan.spin_rate_deg_s = rng.uniform(300.0, 1500.0) * 6.0;  // rpm → degrees per second
+  if (s.mount.holds_fixed(tool.typology)) plan.spin_rate_deg_s = 0.0;  // drawn all the same: the stream stays put
   for (auto& f : plan.vib_freq_hz) f = Eigen::Vector3d(rng.uniform(6.0, 45.0), rng.uniform(6.0, 45.0), rng.uniform(6.0, 45.0));
   for (auto& p : plan.vib_phase) p = Eigen::Vector3d(rng.uniform(0.0, 2 * M_PI), rng.uniform(0.0, 2 * M_PI), rng.uniform(0.0, 2 * M_PI));
   plan.light = sample_environment_choice(recipe.lighting, rng);

@@ -67,6 +67,13 @@ struct ToolMount {
   double jitter_mm = 3.0;   // 1 sigma per axis: the mount is not rigid
   double jitter_deg = 1.0;  // 1 sigma per axis
   Range spin_deg{0.0, 360.0};  // the tool's rotation about its own axis
+  // Tools the power tool holds fixed (chain bars, saber blades: they do not turn about their own
+  // axis as a bit in a chuck does): their roll about that axis is the rig's, from
+  // `fixed_roll_deg`, and they do not spin while a sequence drills.
+  std::vector<std::string> fixed_typologies;
+  Range fixed_roll_deg{0.0, 360.0};
+
+  bool holds_fixed(const std::string& typology) const;
 };
 
 struct PostAugmentation {

@@ -44,6 +44,11 @@ struct RecipeInputs {
   std::optional<BoardTexture> board;  // required by capture recipes
 };
 
+// A fixed typology (mount.fixed_typologies) outside `known` (the catalogue's and the library's
+// typologies) is a misspelling: throws ttool::Error naming the recipe, the word and the known
+// ones, rather than leave the tool it meant free to turn about its axis.
+void check_fixed_typologies(const Recipe& recipe, std::vector<std::string> known);
+
 // The recipe's tools from the library, in the recipe's order (sorted ids for `tools: all`).
 // Throws ttool::Error naming the recipe for an id the library lacks or an empty selection.
 std::vector<RecipeTool> load_recipe_tools(const Recipe& recipe, const ToolLibrary& library);
