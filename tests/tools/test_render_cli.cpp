@@ -171,6 +171,33 @@ TEST(RenderCli, ResumeAfterSigkillGivesIdenticalFiles) {
   EXPECT_TRUE(diff.empty()) << diff.size() << " files differ, e.g. " << diff.front();
 }
 
+// A resumed run must not finish a folder with another recipe's images: an edited recipe or another
+// seed is refused, and the folder is left as it was.
+TEST(RenderCli, ResumeRefusesAFolderRenderedFromAnotherRecipe) {
+  const fs::path dir = ttool::test::scratch_dir("resume_other_recipe");
+  const fs::path recipe = classifier_recipe(dir);
+  const fs::path out = dir / "out";
+  ASSERT_EQ(run_command(render_cmd(recipe, out, "--count 2")).exit_code, 0);
+  const auto same = run_command(render_cmd(recipe, out, "--count 3 --resume"));
+  EXPECT_EQ(same.exit_code, 0) << same.output;
+  EXPECT_NE(same.output.find("1 to render"), std::string::npos) << same.output;
+  const auto before = tree(out);
+
+  const auto reseeded = run_command(render_cmd(recipe, out, "--count 4 --resume --seed 12"));
+  EXPECT_NE(reseeded.exit_code, 0) << reseeded.output;
+  EXPECT_NE(reseeded.output.find("another recipe or seed"), std::string::npos) << reseeded.output;
+  std::string text = ttool::read_file(recipe);
+  text.replace(text.find("clutter_boxes: 1"), 16, "clutter_boxes: 2");
+  ttool::write_file_atomic(recipe, text);
+  const auto edited = run_command(render_cmd(recipe, out, "--count 4 --resume"));
+  EXPECT_NE(edited.exit_code, 0) << edited.output;
+  EXPECT_NE(edited.output.find(out.string()), std::string::npos) << edited.output;
+  EXPECT_EQ(records(out).size(), 3u) << "a refused resume rendered images";
+  const auto diff = differences(before, tree(out));
+  EXPECT_TRUE(diff.empty()) << diff.size() << " files changed, e.g. " << diff.front();
+  EXPECT_EQ(run_command(render_cmd(recipe, out, "--count 2")).exit_code, 0) << "without --resume the folder is rendered again";
+}
+
 // One render of each recipe kind with every catalogue tool; every frame shows its tool.
 TEST(RenderCli, EveryRecipeRendersEveryCatalogueTool) {
   const fs::path dir = ttool::test::scratch_dir("every_tool");

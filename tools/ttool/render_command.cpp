@@ -11,9 +11,11 @@
 
 #include "commands.hpp"
 #include "render_capture_files.hpp"
+#include "render_recipe_stamp.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/core/library.hpp"
 #include "ttool/core/progress.hpp"
+#include "ttool/mesh/parametric/typology_registry.hpp"
 #include "ttool/render/blender_recipe.hpp"
 #include "ttool/render/dataset_writer.hpp"
 #include "ttool/render/recipe.hpp"
@@ -91,10 +93,16 @@ void register_render(CLI::App& app) {
     if (count->count() > 0) recipe.count = o->count;
     if (seed->count() > 0) recipe.seed = static_cast<std::uint64_t>(o->seed);
     const Shard shard = parse_shard(o->shard);
+    const std::string stamp = recipe_stamp(o->recipe, recipe.seed);
+    if (o->resume) check_recipe_stamp(o->out, stamp);
     const int threads = o->threads > 0 ? o->threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
 
     const ToolLibrary library = ToolLibrary::open(o->library);
+    std::vector<std::string> typologies;
+    for (const auto& typology : mesh::typologies()) typologies.push_back(typology.name);
+    for (const auto& id : library.ids()) typologies.push_back(library.get(id).typology);
+    render::check_fixed_typologies(recipe, typologies);
     render::RecipeInputs inputs;
     inputs.tools = render::load_recipe_tools(recipe, library);
     if (recipe.kind == render::RecipeKind::capture) inputs.board = prepare_capture_board(recipe, o->out);
@@ -110,6 +118,7 @@ void register_render(CLI::App& app) {
     info.write_classify = recipe.writers.classify;
     info.write_coco = recipe.writers.coco;
     info.camera = recipe.output_camera();
+    write_recipe_stamp(o->out, stamp);
     const render::DatasetWriter writer(info);
 
     const auto [begin, end] = shard_range(shard, recipe.count);
