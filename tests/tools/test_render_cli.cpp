@@ -244,4 +244,12 @@ TEST(RenderCli, WrongRecipeKeyOrOptionFailsWithOneSentence) {
   const auto shard = run_command(render_cmd(classifier_recipe(dir), dir / "out", "--shard 4/3"));
   EXPECT_EQ(shard.exit_code, 1);
   EXPECT_NE(shard.output.find("--shard '4/3'"), std::string::npos) << shard.output;
+  // A misspelt typology in mount.fixed_typologies would leave a bar turning unnoticed.
+  const fs::path typo = write_recipe(dir, "typo.yaml", std::string("kind: classifier\ntools: [chain_saw_blade_f_250]\n") + kTtoolCamera +
+                                                          "classifier: {mount: {fixed_typologies: [chainsaw_blade]}}\n");
+  const auto fixed = run_command(render_cmd(typo, dir / "typo_out", "--count 1"));
+  EXPECT_EQ(fixed.exit_code, 1);
+  EXPECT_NE(fixed.output.find("'chainsaw_blade' in mount.fixed_typologies"), std::string::npos) << fixed.output;
+  EXPECT_NE(fixed.output.find("chain_saw_blade, chain_swordsaw_blade"), std::string::npos) << fixed.output;
+  EXPECT_FALSE(fs::exists(dir / "typo_out" / "records")) << "a refused recipe rendered images";
 }
