@@ -43,6 +43,9 @@ sequence:
     axis_pitch_deg: 13
     jitter_mm: 2
     jitter_deg: 0.7
+    # Chain bars and saber blades do not spin while the saw cuts; their roll is the rig's.
+    fixed_typologies: [chain_saw_blade, chain_swordsaw_blade, saber_saw_blade]
+    fixed_roll_deg: [-30, 30]
   vibration_mm: 0.4
   vibration_deg: 0.3
   approach_mm: [500, 900]

@@ -49,6 +49,11 @@ classifier:
     jitter_mm: 3
     jitter_deg: 1
     spin_deg: [0, 360]
+    # Chain bars and saber blades do not turn in the saw as a bit turns in the chuck: their roll is
+    # the rig's. This rig has the camera above the blade's face, the blade's plane within 30 deg
+    # of the camera's horizontal (0: the plane through the camera's x axis; 90 would be edge-on).
+    fixed_typologies: [chain_saw_blade, chain_swordsaw_blade, saber_saw_blade]
+    fixed_roll_deg: [-30, 30]
   camera_pitch_down_deg: [15, 45]
   camera_height_mm: [900, 1500]
   # background_folder: backgrounds/   # photos (jpg/png) hung behind the tool instead of a workshop
