@@ -61,7 +61,10 @@ SampledFrame sample_classifier_frame(const Recipe& recipe, const RecipeInputs& i
   frame.scene.objects.push_back(workshop_floor(prop_rng));
   if (prop_rng.chance(s.timber_probability)) {
     const FeedExtent feed = feed_extent(tool, world_from_model, world_from_camera);
-    frame.scene.objects.push_back(beam_at_tip(feed, prop_rng.uniform(s.penetration) * feed.length, prop_rng));
+    const double depth_in = prop_rng.uniform(s.penetration) * feed.length;
+    SceneObject beam = beam_at_tip(feed, depth_in, prop_rng);
+    if (s.timber_bore) bore_beam(beam, tool, world_from_model, depth_in);
+    frame.scene.objects.push_back(std::move(beam));
   }
   if (!s.background_images.empty() && prop_rng.chance(s.background_image_probability)) {
     const auto& image = s.background_images[static_cast<std::size_t>(prop_rng.index(static_cast<int>(s.background_images.size())))];

@@ -1,7 +1,10 @@
 // Where the tool meets the timber it cuts.
+#include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "recipe_internal.hpp"
+#include "ttool/render/shapes.hpp"
 
 namespace ttool::render::recipe_detail {
 
@@ -39,6 +42,28 @@ SceneObject beam_at_tip(const FeedExtent& feed, double depth_in, RecipeRandom& r
   pose.translation() = entry + d * (0.5 * size.y()) + along * (rng.uniform(-0.3, 0.3) * size.x()) +
                        across * (rng.uniform(-0.35, 0.35) * size.z());
   return timber_beam(size, pose, rng);
+}
+
+void bore_beam(SceneObject& beam, const RecipeTool& tool, const Eigen::Isometry3d& world_from_model, double depth_in) {
+  const std::string& t = tool.typology;
+  if (depth_in < 0.5 || tool.is_disc() || t.size() < 4 || t.compare(t.size() - 4, 4, "_bit") != 0) return;
+  Eigen::AlignedBox3d box;
+  for (const auto& v : beam.mesh->vertices) box.extend(v);
+  const Eigen::Vector3d size = box.sizes();
+  // The bit's axis (model z) runs along the beam's y: where it meets the face is the bore's centre.
+  const Eigen::Vector3d axis_in_beam = beam.world_from_model.inverse() * world_from_model.translation();
+  const Eigen::Vector2d centre(axis_in_beam.x(), axis_in_beam.z());
+  double radius = 0.0;
+  for (const auto& v : tool.mesh->vertices) {
+    if (v.z() >= tool.bounds.max().z() - depth_in) radius = std::max(radius, std::hypot(v.x(), v.y()));
+  }
+  constexpr double kRimMargin = 2.0;  // mm of face kept outside the rim
+  if (!(radius > 0.0) || std::abs(centre.x()) + radius + kRimMargin > 0.5 * size.x() ||
+      std::abs(centre.y()) + radius + kRimMargin > 0.5 * size.z()) {
+    return;
+  }
+  const double depth = std::min(depth_in, size.y() - 1.0);
+  beam.mesh = std::make_shared<const TriangleMesh>(make_box_with_bore(size, centre, radius, depth, 64));
 }
 
 }  // namespace ttool::render::recipe_detail

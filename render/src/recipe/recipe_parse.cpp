@@ -181,6 +181,7 @@ void read_classifier(MapReader c, ClassifierSettings& s) {
   }
   s.timber_probability = c.number("timber_probability", s.timber_probability, 0.0, 1.0);
   s.penetration = c.range("penetration", s.penetration, 0.0, 2.0);
+  s.timber_bore = c.boolean("timber_bore", s.timber_bore);
   s.clutter_boxes = c.integer("clutter_boxes", s.clutter_boxes, 0, 50);
   s.augment = read_augment(c.map("augment"));
   c.finish();

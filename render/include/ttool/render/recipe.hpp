@@ -96,6 +96,7 @@ struct ClassifierSettings {
   double background_image_probability = 0.0;  // a photo on a far wall instead of a workshop
   double timber_probability = 0.5;            // a timber beam in front of the tool tip
   Range penetration{0.0, 0.35};               // how deep the tip is in it, × tool length
+  bool timber_bore = false;                   // a bit leaves its round hole in that beam
   int clutter_boxes = 4;                      // benches, crates, stacked timber
   PostAugmentation augment;
 };

@@ -22,4 +22,10 @@ TriangleMesh make_sphere(double radius, int segments, int rings);
 // An axis-aligned box centred at the origin.
 TriangleMesh make_box(const Eigen::Vector3d& size);
 
+// The same box with a round blind hole in its −y face, centred at (x, z) = `bore_xz`, of
+// `radius` and `depth` (along +y, less than the box), `segments` around: timber a bit has
+// drilled into. The face must hold the whole rim.
+TriangleMesh make_box_with_bore(const Eigen::Vector3d& size, const Eigen::Vector2d& bore_xz, double radius, double depth,
+                                int segments);
+
 }  // namespace ttool::render

@@ -1,0 +1,124 @@
+// The bore a bit leaves in the timber (classifier.timber_bore): a closed, outward-facing box with a
+// round blind hole of the bit's width and depth, on the bit's axis, and nothing else in the frame
+// moved by it.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "test_data.hpp"
+#include "ttool/render/recipe.hpp"
+#include "ttool/render/recipe_frame.hpp"
+#include "ttool/render/shapes.hpp"
+#include "../../render/src/recipe/recipe_internal.hpp"
+
+namespace tr = ttool::render;
+
+namespace {
+
+// Signed volume (divergence theorem): positive and equal to the solid's volume when every face
+// turns outwards and the surface is closed.
+double signed_volume(const ttool::TriangleMesh& m) {
+  double v = 0.0;
+  for (const auto& f : m.faces) v += m.vertices[f[0]].dot(m.vertices[f[1]].cross(m.vertices[f[2]])) / 6.0;
+  return v;
+}
+
+// Every edge, with vertices welded by position, is used once in each direction.
+bool closed_and_consistent(const ttool::TriangleMesh& m) {
+  std::map<std::array<long long, 3>, int> ids;
+  const auto id = [&](const Eigen::Vector3d& p) {
+    const std::array<long long, 3> key = {std::llround(p.x() * 1e6), std::llround(p.y() * 1e6), std::llround(p.z() * 1e6)};
+    return ids.emplace(key, static_cast<int>(ids.size())).first->second;
+  };
+  std::map<std::pair<int, int>, int> directed;
+  for (const auto& f : m.faces) {
+    for (int k = 0; k < 3; ++k) ++directed[{id(m.vertices[f[k]]), id(m.vertices[f[(k + 1) % 3]])}];
+  }
+  for (const auto& [edge, count] : directed) {
+    if (count != 1) return false;
+    const auto back = directed.find({edge.second, edge.first});
+    if (back == directed.end() || back->second != 1) return false;
+  }
+  return true;
+}
+
+tr::RecipeTool rod(const std::string& typology) {
+  tr::RecipeTool tool;
+  tool.id = typology + "_10_150";
+  tool.typology = typology;
+  tool.obj_id = 1;
+  ttool::TriangleMesh mesh = tr::make_cylinder(5.0, 150.0, 32);
+  for (const auto& v : mesh.vertices) tool.bounds.extend(v);
+  tool.mesh = std::make_shared<const ttool::TriangleMesh>(std::move(mesh));
+  return tool;
+}
+
+tr::recipe_detail::SampledFrame classifier_frame(bool bore, const std::string& typology) {
+  const tr::Recipe recipe = tr::parse_recipe(
+      std::string("kind: classifier\nseed: 5\n"
+                  "camera:\n  inline: {model: pinhole, width: 96, height: 96, fx: 60, fy: 60, cx: 47.5, cy: 47.5}\n"
+                  "classifier: {timber_probability: 1, penetration: [0.2, 0.2], clutter_boxes: 1, timber_bore: ") +
+          (bore ? "true" : "false") + "}\n",
+      ttool::test::source_dir() / "recipes" / "render" / "test.yaml");
+  tr::RecipeInputs inputs;
+  inputs.tools.push_back(rod(typology));
+  return tr::recipe_detail::sample_classifier_frame(recipe, inputs, tr::frame_slot(recipe, 0));
+}
+
+}  // namespace
+
+TEST(TimberBore, TheBoredBoxIsClosedOutwardAndLosesTheHolesVolume) {
+  const Eigen::Vector3d size(300.0, 120.0, 100.0);
+  const ttool::TriangleMesh solid = tr::make_box(size);
+  const ttool::TriangleMesh bored = tr::make_box_with_bore(size, Eigen::Vector2d(40.0, -15.0), 20.0, 50.0, 64);
+  EXPECT_TRUE(closed_and_consistent(bored));
+  // The hole is a 68-gon (64 + the 4 corner directions) inscribed in the circle of radius 20.
+  const double hole = 50.0 * M_PI * 20.0 * 20.0;
+  EXPECT_NEAR(signed_volume(solid) - signed_volume(bored), hole, 0.003 * hole);
+  EXPECT_NEAR(signed_volume(solid), size.prod(), 1e-6 * size.prod());
+  EXPECT_THROW(tr::make_box_with_bore(size, Eigen::Vector2d(140.0, 0.0), 20.0, 50.0, 64), std::exception) << "rim off the face";
+  EXPECT_THROW(tr::make_box_with_bore(size, Eigen::Vector2d(0.0, 0.0), 20.0, 120.0, 64), std::exception) << "through the box";
+}
+
+TEST(TimberBore, ABitBoresItsWidthOnItsAxisAndNothingElseMoves) {
+  const tr::recipe_detail::SampledFrame solid = classifier_frame(false, "twist_drill_bit");
+  const tr::recipe_detail::SampledFrame bored = classifier_frame(true, "twist_drill_bit");
+  ASSERT_EQ(solid.scene.objects.size(), bored.scene.objects.size());
+  EXPECT_TRUE(solid.scene.world_from_camera.isApprox(bored.scene.world_from_camera, 0.0));
+  int changed = 0;
+  for (std::size_t i = 0; i < solid.scene.objects.size(); ++i) {
+    const auto& a = solid.scene.objects[i];
+    const auto& b = bored.scene.objects[i];
+    EXPECT_TRUE(a.world_from_model.isApprox(b.world_from_model, 0.0)) << "object " << i << " moved";
+    if (a.mesh->faces.size() == b.mesh->faces.size()) continue;
+    ++changed;
+    // 0.2 × 150 mm in, 5 mm radius.
+    const double hole = 30.0 * M_PI * 25.0;
+    EXPECT_NEAR(signed_volume(*a.mesh) - signed_volume(*b.mesh), hole, 0.01 * hole);
+    // The rim is centred on the bit's axis: the bore's floor centre (the deepest vertex on the
+    // hole's axis, the one vertex of the floor's fan every floor triangle shares) lies on it.
+    std::map<int, int> uses;
+    for (const auto& f : b.mesh->faces) {
+      for (int k = 0; k < 3; ++k) ++uses[f[k]];
+    }
+    int centre = 0;
+    for (const auto& [vertex, count] : uses) {
+      if (count > uses[centre]) centre = vertex;
+    }
+    const Eigen::Vector3d floor_centre = b.world_from_model * b.mesh->vertices[static_cast<std::size_t>(centre)];
+    const Eigen::Isometry3d& tool = bored.scene.objects[0].world_from_model;
+    const Eigen::Vector3d in_tool = tool.inverse() * floor_centre;
+    EXPECT_NEAR(std::hypot(in_tool.x(), in_tool.y()), 0.0, 1e-6);
+    EXPECT_NEAR(in_tool.z(), 150.0, 1e-6) << "the floor is at the tip";
+  }
+  EXPECT_EQ(changed, 1) << "exactly the beam is bored";
+  // A saw blade is not a bit: its beam stays solid.
+  const tr::recipe_detail::SampledFrame blade = classifier_frame(true, "saber_saw_blade");
+  const tr::recipe_detail::SampledFrame blade_solid = classifier_frame(false, "saber_saw_blade");
+  for (std::size_t i = 0; i < blade.scene.objects.size(); ++i) {
+    EXPECT_EQ(blade.scene.objects[i].mesh->faces.size(), blade_solid.scene.objects[i].mesh->faces.size());
+  }
+}
