@@ -1,6 +1,6 @@
 // The bore a bit leaves in the timber (classifier.timber_bore): a closed, outward-facing box with a
-// round blind hole of the bit's width and depth, on the bit's axis, and nothing else in the frame
-// moved by it.
+// round blind hole of the bit's width and depth, on the bit's axis; nothing else in the frame moves
+// (the beam at most slides across its face to hold the rim).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -92,9 +92,15 @@ TEST(TimberBore, ABitBoresItsWidthOnItsAxisAndNothingElseMoves) {
   for (std::size_t i = 0; i < solid.scene.objects.size(); ++i) {
     const auto& a = solid.scene.objects[i];
     const auto& b = bored.scene.objects[i];
-    EXPECT_TRUE(a.world_from_model.isApprox(b.world_from_model, 0.0)) << "object " << i << " moved";
-    if (a.mesh->faces.size() == b.mesh->faces.size()) continue;
+    if (a.mesh->faces.size() == b.mesh->faces.size()) {
+      EXPECT_TRUE(a.world_from_model.isApprox(b.world_from_model, 0.0)) << "object " << i << " moved";
+      continue;
+    }
     ++changed;
+    // The beam may only slide across, in the plane of its face: the bit's depth in it stays.
+    EXPECT_TRUE(a.world_from_model.linear().isApprox(b.world_from_model.linear(), 0.0));
+    const Eigen::Vector3d slide = a.world_from_model.inverse() * b.world_from_model.translation();
+    EXPECT_NEAR(slide.y(), 0.0, 1e-9);
     // 0.2 × 150 mm in, 5 mm radius.
     const double hole = 30.0 * M_PI * 25.0;
     EXPECT_NEAR(signed_volume(*a.mesh) - signed_volume(*b.mesh), hole, 0.01 * hole);
@@ -121,4 +127,26 @@ TEST(TimberBore, ABitBoresItsWidthOnItsAxisAndNothingElseMoves) {
   for (std::size_t i = 0; i < blade.scene.objects.size(); ++i) {
     EXPECT_EQ(blade.scene.objects[i].mesh->faces.size(), blade_solid.scene.objects[i].mesh->faces.size());
   }
+}
+
+TEST(TimberBore, ABitNearTheBeamsEdgeSlidesTheBeamUntilTheRimFits) {
+  tr::SceneObject beam;
+  beam.mesh = std::make_shared<const ttool::TriangleMesh>(tr::make_box(Eigen::Vector3d(300.0, 120.0, 80.0)));
+  beam.world_from_model = Eigen::Isometry3d::Identity();
+  // The bit's axis along the beam's +y, 35 mm off its middle across: a 5 mm rim needs 2 mm more.
+  Eigen::Isometry3d world_from_bit = Eigen::Isometry3d::Identity();
+  world_from_bit.linear() = Eigen::AngleAxisd(-M_PI / 2.0, Eigen::Vector3d::UnitX()).toRotationMatrix();  // model z → world y
+  world_from_bit.translation() = Eigen::Vector3d(0.0, -190.0, 35.0);  // tip at y = −40: 20 mm in
+  const double solid = signed_volume(*beam.mesh);
+  tr::recipe_detail::bore_beam(beam, rod("twist_drill_bit"), world_from_bit, 20.0);
+  EXPECT_NEAR(solid - signed_volume(*beam.mesh), 20.0 * M_PI * 25.0, 0.01 * 20.0 * M_PI * 25.0);
+  EXPECT_TRUE(beam.world_from_model.translation().isApprox(Eigen::Vector3d(0.0, 0.0, 2.0), 1e-12))
+      << beam.world_from_model.translation().transpose();
+  // A beam narrower than the rim stays solid.
+  tr::SceneObject thin;
+  thin.mesh = std::make_shared<const ttool::TriangleMesh>(tr::make_box(Eigen::Vector3d(300.0, 120.0, 12.0)));
+  thin.world_from_model = Eigen::Isometry3d::Identity();
+  world_from_bit.translation().z() = 0.0;
+  tr::recipe_detail::bore_beam(thin, rod("twist_drill_bit"), world_from_bit, 20.0);
+  EXPECT_EQ(thin.mesh->faces.size(), 12u);
 }

@@ -58,12 +58,15 @@ void bore_beam(SceneObject& beam, const RecipeTool& tool, const Eigen::Isometry3
     if (v.z() >= tool.bounds.max().z() - depth_in) radius = std::max(radius, std::hypot(v.x(), v.y()));
   }
   constexpr double kRimMargin = 2.0;  // mm of face kept outside the rim
-  if (!(radius > 0.0) || std::abs(centre.x()) + radius + kRimMargin > 0.5 * size.x() ||
-      std::abs(centre.y()) + radius + kRimMargin > 0.5 * size.z()) {
-    return;
-  }
+  const Eigen::Vector2d room(0.5 * size.x() - radius - kRimMargin, 0.5 * size.z() - radius - kRimMargin);
+  if (!(radius > 0.0) || room.minCoeff() <= 0.0) return;
+  // A bit entering near the beam's edge would break out of its side: the beam slides across
+  // (in its own face plane, so the tip's depth is unchanged) until the whole rim is on the face.
+  const Eigen::Vector2d fitted = centre.cwiseMax(-room).cwiseMin(room);
+  const Eigen::Vector2d slide = centre - fitted;
+  beam.world_from_model = beam.world_from_model * Eigen::Translation3d(slide.x(), 0.0, slide.y());
   const double depth = std::min(depth_in, size.y() - 1.0);
-  beam.mesh = std::make_shared<const TriangleMesh>(make_box_with_bore(size, centre, radius, depth, 64));
+  beam.mesh = std::make_shared<const TriangleMesh>(make_box_with_bore(size, fitted, radius, depth, 64));
 }
 
 }  // namespace ttool::render::recipe_detail

@@ -78,8 +78,9 @@ FeedExtent feed_extent(const RecipeTool& tool, const Eigen::Isometry3d& world_fr
 SceneObject beam_at_tip(const FeedExtent& feed, double depth_in, RecipeRandom& rng);
 // The hole a bit (typology *_bit) has bored `depth_in` deep into `beam` (from beam_at_tip): round,
 // because the bit turns, as wide as the widest part of the bit that has passed the face, on the
-// bit's axis. Nothing for other tools, a depth under 0.5 mm, or a rim that would not fit on the
-// beam's face (then the beam stays solid). Draws nothing from any random stream.
+// bit's axis. When the rim would run off the beam's face, the beam slides across in its face's
+// plane until it fits; nothing for other tools, a depth under 0.5 mm, or a beam narrower than the
+// rim (then the beam stays solid). Draws nothing from any random stream.
 void bore_beam(SceneObject& beam, const RecipeTool& tool, const Eigen::Isometry3d& world_from_model, double depth_in);
 
 // --- tool placement ---------------------------------------------------------------------------
