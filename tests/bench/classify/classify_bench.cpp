@@ -42,12 +42,12 @@ constexpr int kRecipeSide = 96;
 
 struct Options {
   std::string library;
-  // The defaults are the measured set-up of docs/benchmarks.md (Classifier, session 17).
+  // The defaults are the measured set-up of docs/benchmarks.md (Classifier, session 19).
   int train_count = 22000;
   int eval_count = 1100;
   int epochs = 20;
-  int size = 128;
-  int render_side = 128;  // the training and evaluation renders' side
+  int size = 160;
+  int render_side = 160;  // the training and evaluation renders' side
   // X,Y,W,H of the 1280x720 frame the sets are rendered from ("recipe": the recipes' centre square).
   std::string crop = "400,240,480,480";
   int width = 16;  // small_resnet's first-stage channels
