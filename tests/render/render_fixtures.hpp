@@ -2,10 +2,12 @@
 // Small scenes and cameras shared by the renderer tests. Each test builds its own meshes.
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "ttool/core/camera.hpp"
 #include "ttool/core/camera_io.hpp"
 #include "ttool/render/image.hpp"
+#include "ttool/render/recipe_frame.hpp"
 #include "ttool/render/scene.hpp"
 #include "ttool/render/shapes.hpp"
 
@@ -47,6 +49,18 @@ inline Camera synthetic_fisheye() {
 
 inline Camera ttool_camera(const std::filesystem::path& data) {
   return read_opencv_camera_yaml(data / "ttool" / "calibration_orange_A_1280_720_r.yml");
+}
+
+// A bit-like rod of the given typology (Ø10 × 150, canonical frame: along +z from the chuck end).
+inline RecipeTool rod_tool(const std::string& typology) {
+  RecipeTool tool;
+  tool.id = typology + "_10_150";
+  tool.typology = typology;
+  tool.obj_id = 1;
+  TriangleMesh mesh = make_cylinder(5.0, 150.0, 32);
+  for (const auto& v : mesh.vertices) tool.bounds.extend(v);
+  tool.mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
+  return tool;
 }
 
 }  // namespace ttool::render::test

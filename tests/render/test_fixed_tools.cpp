@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "render_fixtures.hpp"
 #include "test_data.hpp"
 #include "ttool/render/recipe.hpp"
 #include "ttool/render/recipe_frame.hpp"
@@ -16,17 +17,6 @@
 namespace tr = ttool::render;
 
 namespace {
-
-tr::RecipeTool elongated_tool(const std::string& typology) {
-  tr::RecipeTool tool;
-  tool.id = typology + "_150";
-  tool.typology = typology;
-  tool.obj_id = 1;
-  ttool::TriangleMesh mesh = tr::make_cylinder(5.0, 150.0, 16);
-  for (const auto& v : mesh.vertices) tool.bounds.extend(v);
-  tool.mesh = std::make_shared<const ttool::TriangleMesh>(std::move(mesh));
-  return tool;
-}
 
 tr::ToolMount still_mount() {
   tr::ToolMount mount;
@@ -52,8 +42,8 @@ TEST(FixedTools, TheRollOfAFixedTypologyStaysInTheRigRangeAndOthersAreDrawnAsBef
   const tr::ToolMount mount = still_mount();
   tr::ToolMount turning = mount;
   turning.fixed_typologies.clear();
-  const tr::RecipeTool bar = elongated_tool("chain_saw_blade");
-  const tr::RecipeTool bit = elongated_tool("twist_drill_bit");
+  const tr::RecipeTool bar = tr::test::rod_tool("chain_saw_blade");
+  const tr::RecipeTool bit = tr::test::rod_tool("twist_drill_bit");
   double bar_min = 360.0, bar_max = 0.0, bit_min = 360.0, bit_max = 0.0;
   for (int seed = 0; seed < 200; ++seed) {
     tr::RecipeRandom a(static_cast<std::uint64_t>(seed), "pose"), b(static_cast<std::uint64_t>(seed), "pose");
@@ -82,8 +72,8 @@ TEST(FixedTools, AFixedToolDoesNotSpinWhileTheSequenceDrills) {
             fixed + "]}}\n",
         ttool::test::source_dir() / "recipes" / "render" / "test.yaml");
     tr::RecipeInputs inputs;
-    inputs.tools.push_back(elongated_tool("twist_drill_bit"));
-    inputs.tools.push_back(elongated_tool("chain_saw_blade"));
+    inputs.tools.push_back(tr::test::rod_tool("twist_drill_bit"));
+    inputs.tools.push_back(tr::test::rod_tool("chain_saw_blade"));
     std::vector<Eigen::Isometry3d> out;
     for (int index : {7, 9}) {  // both while drilling
       out.push_back(tr::recipe_detail::sample_sequence_frame(recipe, inputs, tr::frame_slot(recipe, index)).instances.at(0).camera_from_model);

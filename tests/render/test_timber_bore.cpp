@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "render_fixtures.hpp"
 #include "test_data.hpp"
 #include "ttool/render/recipe.hpp"
 #include "ttool/render/recipe_frame.hpp"
@@ -45,17 +46,6 @@ bool closed_and_consistent(const ttool::TriangleMesh& m) {
   return true;
 }
 
-tr::RecipeTool rod(const std::string& typology) {
-  tr::RecipeTool tool;
-  tool.id = typology + "_10_150";
-  tool.typology = typology;
-  tool.obj_id = 1;
-  ttool::TriangleMesh mesh = tr::make_cylinder(5.0, 150.0, 32);
-  for (const auto& v : mesh.vertices) tool.bounds.extend(v);
-  tool.mesh = std::make_shared<const ttool::TriangleMesh>(std::move(mesh));
-  return tool;
-}
-
 tr::recipe_detail::SampledFrame classifier_frame(bool bore, const std::string& typology) {
   const tr::Recipe recipe = tr::parse_recipe(
       std::string("kind: classifier\nseed: 5\n"
@@ -64,7 +54,7 @@ tr::recipe_detail::SampledFrame classifier_frame(bool bore, const std::string& t
           (bore ? "true" : "false") + "}\n",
       ttool::test::source_dir() / "recipes" / "render" / "test.yaml");
   tr::RecipeInputs inputs;
-  inputs.tools.push_back(rod(typology));
+  inputs.tools.push_back(tr::test::rod_tool(typology));
   return tr::recipe_detail::sample_classifier_frame(recipe, inputs, tr::frame_slot(recipe, 0));
 }
 
@@ -138,7 +128,7 @@ TEST(TimberBore, ABitNearTheBeamsEdgeSlidesTheBeamUntilTheRimFits) {
   world_from_bit.linear() = Eigen::AngleAxisd(-M_PI / 2.0, Eigen::Vector3d::UnitX()).toRotationMatrix();  // model z → world y
   world_from_bit.translation() = Eigen::Vector3d(0.0, -190.0, 35.0);  // tip at y = −40: 20 mm in
   const double solid = signed_volume(*beam.mesh);
-  tr::recipe_detail::bore_beam(beam, rod("twist_drill_bit"), world_from_bit, 20.0);
+  tr::recipe_detail::bore_beam(beam, tr::test::rod_tool("twist_drill_bit"), world_from_bit, 20.0);
   EXPECT_NEAR(solid - signed_volume(*beam.mesh), 20.0 * M_PI * 25.0, 0.01 * 20.0 * M_PI * 25.0);
   EXPECT_TRUE(beam.world_from_model.translation().isApprox(Eigen::Vector3d(0.0, 0.0, 2.0), 1e-12))
       << beam.world_from_model.translation().transpose();
@@ -147,6 +137,6 @@ TEST(TimberBore, ABitNearTheBeamsEdgeSlidesTheBeamUntilTheRimFits) {
   thin.mesh = std::make_shared<const ttool::TriangleMesh>(tr::make_box(Eigen::Vector3d(300.0, 120.0, 12.0)));
   thin.world_from_model = Eigen::Isometry3d::Identity();
   world_from_bit.translation().z() = 0.0;
-  tr::recipe_detail::bore_beam(thin, rod("twist_drill_bit"), world_from_bit, 20.0);
+  tr::recipe_detail::bore_beam(thin, tr::test::rod_tool("twist_drill_bit"), world_from_bit, 20.0);
   EXPECT_EQ(thin.mesh->faces.size(), 12u);
 }
