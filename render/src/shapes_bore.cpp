@@ -39,7 +39,8 @@ Eigen::Vector2d rectangle_exit(const Eigen::Vector2d& centre, double angle, doub
   return p;
 }
 
-// A planar convex polygon as a fan from its first point, turned to face `outward`.
+// A planar convex polygon as a fan from its first point (reversed: from its last), turned to face
+// `outward`.
 void add_convex_polygon(TriangleMesh& mesh, std::vector<Eigen::Vector3d> points, const Eigen::Vector3d& outward) {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < points.size(); ++i) normal += points[i].cross(points[(i + 1) % points.size()]);
@@ -116,12 +117,14 @@ TriangleMesh make_box_with_bore(const Eigen::Vector3d& size, const Eigen::Vector
     }
     std::sort(edge.begin(), edge.end(), [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a[along] < b[along]; });
     edge.erase(std::unique(edge.begin(), edge.end()), edge.end());
-    std::vector<Eigen::Vector3d> polygon = edge;
     Eigen::Vector3d far_end = edge.back(), far_start = edge.front();
     far_end.y() = hy;
     far_start.y() = hy;
+    // Starting (either way round) at a far corner, so that no fan triangle has three points on
+    // the subdivided edge.
+    std::vector<Eigen::Vector3d> polygon = {far_start};
+    polygon.insert(polygon.end(), edge.begin(), edge.end());
     polygon.push_back(far_end);
-    polygon.push_back(far_start);
     Eigen::Vector3d outward = Eigen::Vector3d::Zero();
     outward[side.axis] = side.sign;
     add_convex_polygon(mesh, polygon, outward);

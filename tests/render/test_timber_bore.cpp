@@ -65,6 +65,10 @@ TEST(TimberBore, TheBoredBoxIsClosedOutwardAndLosesTheHolesVolume) {
   const ttool::TriangleMesh solid = tr::make_box(size);
   const ttool::TriangleMesh bored = tr::make_box_with_bore(size, Eigen::Vector2d(40.0, -15.0), 20.0, 50.0, 64);
   EXPECT_TRUE(closed_and_consistent(bored));
+  for (const auto& f : bored.faces) {
+    const Eigen::Vector3d& a = bored.vertices[f[0]];
+    EXPECT_GT((bored.vertices[f[1]] - a).cross(bored.vertices[f[2]] - a).norm(), 1e-6) << "a triangle without area";
+  }
   // The hole is a 68-gon (64 + the 4 corner directions) inscribed in the circle of radius 20.
   const double hole = 50.0 * M_PI * 20.0 * 20.0;
   EXPECT_NEAR(signed_volume(solid) - signed_volume(bored), hole, 0.003 * hole);
