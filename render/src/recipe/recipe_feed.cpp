@@ -45,8 +45,7 @@ SceneObject beam_at_tip(const FeedExtent& feed, double depth_in, RecipeRandom& r
 }
 
 void bore_beam(SceneObject& beam, const RecipeTool& tool, const Eigen::Isometry3d& world_from_model, double depth_in) {
-  const std::string& t = tool.typology;
-  if (depth_in < 0.5 || tool.is_disc() || t.size() < 4 || t.compare(t.size() - 4, 4, "_bit") != 0) return;
+  if (depth_in < 0.5 || !is_drill_bit(tool)) return;
   Eigen::AlignedBox3d box;
   for (const auto& v : beam.mesh->vertices) box.extend(v);
   const Eigen::Vector3d size = box.sizes();

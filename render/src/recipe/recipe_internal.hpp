@@ -63,6 +63,8 @@ void add_table_clutter(Scene& scene, int count, const Eigen::AlignedBox2d& page,
                        double keep_out, RecipeRandom& rng);
 // The chuck (drills) holding the tool: a dark cylinder around the model's −z end, unlabelled.
 // How much of a bit's shank the chuck hides (0 for tools without a chuck).
+// A drill bit (typology *_bit, not a disc): it sits in a chuck and turns, so it bores round holes.
+bool is_drill_bit(const RecipeTool& tool);
 double chuck_grip_mm(const RecipeTool& tool);
 void add_chuck(Scene& scene, const RecipeTool& tool, const Eigen::Isometry3d& world_from_model);
 

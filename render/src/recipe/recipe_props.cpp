@@ -191,8 +191,13 @@ void add_table_clutter(Scene& scene, int count, const Eigen::AlignedBox2d& page,
   }
 }
 
+bool is_drill_bit(const RecipeTool& tool) {
+  const std::string& t = tool.typology;
+  return !tool.is_disc() && t.size() >= 4 && t.compare(t.size() - 4, 4, "_bit") == 0;
+}
+
 double chuck_grip_mm(const RecipeTool& tool) {
-  if (tool.is_disc() || tool.typology.size() < 4 || tool.typology.compare(tool.typology.size() - 4, 4, "_bit") != 0) return 0.0;
+  if (!is_drill_bit(tool)) return 0.0;
   // A keyless chuck grips about 30 mm of shank.
   return std::min(30.0, 0.25 * tool.bounds.max().z());
 }
