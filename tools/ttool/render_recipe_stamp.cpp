@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "ttool/core/atomic_file.hpp"
@@ -27,10 +25,7 @@ void check_recipe_stamp(const std::filesystem::path& out_dir, const std::string&
   const std::filesystem::path path = stamp_path(out_dir);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return;
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream old;
-  old << in.rdbuf();
-  if (old.str() == stamp) return;
+  if (read_file(path) == stamp) return;
   throw Error(fmt::format("--resume: {} was rendered from another recipe or seed (its {} differs); render into a new "
                           "--out folder, or drop --resume to render every image again.",
                           out_dir.string(), path.filename().string()));
