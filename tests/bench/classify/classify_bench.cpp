@@ -273,6 +273,17 @@ void print_size_tally(const std::string& set, const SizeTally& t) {
                   100.0 * t.bin_fit_right[b] / t.bin_typology_right[b], t.bin_fit_right[b]);
 }
 
+// The first 8 hex digits of the recipe hash in the set's recipe.stamp (docs/formats/dataset.md).
+std::string training_recipe_tag(const fs::path& set) {
+  const fs::path stamp = set / "recipe.stamp";
+  if (!fs::is_regular_file(stamp)) throw Error(stamp.string() + " is missing; render the training set again with this ttool.");
+  std::istringstream in(read_file(stamp));
+  std::string key, sha;
+  in >> key >> sha;
+  if (key != "recipe_sha256" || sha.size() < 8) throw Error(stamp.string() + " is not a recipe stamp; delete " + set.string() + " and run again.");
+  return sha.substr(0, 8);
+}
+
 int run_benchmark(const Options& o) {
   std::printf("machine: %s\n", bench::machine_description().c_str());
   const fs::path real = o.real_data.empty() ? fs::path(TTOOL_SOURCE_DIR) / "../shared/data" : fs::path(o.real_data);
@@ -296,8 +307,9 @@ int run_benchmark(const Options& o) {
   std::printf("render (this run, cached frames skipped): %.0f s\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_render).count());
 
-  // 2. Train (kept when the model of this count and epoch number exists).
-  const fs::path model = cache / ("model_" + std::to_string(o.train_count) + "_e" + std::to_string(o.epochs) + "_s" +
+  // 2. Train (kept when the model of this count, epoch number and training recipe exists: the
+  // training set's stamp is in the name, so a changed recipe never reuses an old model).
+  const fs::path model = cache / ("model_" + training_recipe_tag(train_set) + "_" + std::to_string(o.train_count) + "_e" + std::to_string(o.epochs) + "_s" +
                                   std::to_string(o.size) + (o.width == 16 ? "" : "_w" + std::to_string(o.width)) +
                                   (o.render_side == kRecipeSide ? "" : "_r" + std::to_string(o.render_side)) +
                                   crop_suffix(crop) +
