@@ -10,7 +10,9 @@
 #include <limits>
 #include <vector>
 
+#include "bit/bit_axis.hpp"
 #include "disc/tooth_circle.hpp"
+#include "slab_section.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/mesh/parametric/typology_registry.hpp"
 
@@ -96,51 +98,6 @@ double max_radius(const TriangleMesh& mesh, const Eigen::Vector3d& centre, const
   return r;
 }
 
-// The surface's second moment about the axis, in the plane (u, w), over the slab
-// lo <= t <= hi along the axis: every face is clipped to the slab, so a few large faces (a
-// plate-built spade paddle has 138) count exactly as much of themselves as lies inside.
-struct SlabMoment {
-  Eigen::Matrix2d spread = Eigen::Matrix2d::Zero();
-  double area = 0.0;
-  double mean_t = 0.0;
-};
-
-SlabMoment slab_moment(const TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
-                       const Eigen::Vector3d& u, const Eigen::Vector3d& w, double lo, double hi) {
-  SlabMoment m;
-  std::vector<Eigen::Vector3d> polygon, clipped;
-  auto clip = [&](double bound, double side) {  // keeps side * (t - bound) >= 0
-    clipped.clear();
-    for (std::size_t i = 0; i < polygon.size(); ++i) {
-      const Eigen::Vector3d& p = polygon[i];
-      const Eigen::Vector3d& q = polygon[(i + 1) % polygon.size()];
-      const double dp = side * (p.dot(axis) - bound), dq = side * (q.dot(axis) - bound);
-      if (dp >= 0.0) clipped.push_back(p);
-      if ((dp >= 0.0) != (dq >= 0.0)) clipped.push_back(p + dp / (dp - dq) * (q - p));
-    }
-    polygon.swap(clipped);
-  };
-  for (const auto& f : mesh.faces) {
-    polygon = {mesh.vertices[f[0]] - centre, mesh.vertices[f[1]] - centre, mesh.vertices[f[2]] - centre};
-    clip(lo, 1.0);
-    clip(hi, -1.0);
-    for (std::size_t k = 1; k + 1 < polygon.size(); ++k) {
-      const Eigen::Vector3d& a = polygon[0];
-      const Eigen::Vector3d& b = polygon[k];
-      const Eigen::Vector3d& c = polygon[k + 1];
-      const double area = 0.5 * (b - a).cross(c - a).norm();
-      const Eigen::Vector2d qa(a.dot(u), a.dot(w)), qb(b.dot(u), b.dot(w)), qc(c.dot(u), c.dot(w));
-      const Eigen::Vector2d sum = qa + qb + qc;
-      // ∫ q q^T dA over a triangle = A / 12 (sum of q_i q_i^T + (sum q_i)(sum q_i)^T).
-      m.spread += area / 12.0 * (qa * qa.transpose() + qb * qb.transpose() + qc * qc.transpose() + sum * sum.transpose());
-      m.area += area;
-      m.mean_t += area * (a + b + c).dot(axis) / 3.0;
-    }
-  }
-  if (m.area > 0.0) m.mean_t /= m.area;
-  return m;
-}
-
 double major_angle(const Eigen::Matrix2d& spread) {
   return 0.5 * std::atan2(2.0 * spread(0, 1), spread(0, 0) - spread(1, 1));
 }
@@ -160,9 +117,12 @@ Eigen::Vector3d tip_width_direction(const TriangleMesh& mesh, const Eigen::Vecto
                                     double tip, double zone) {
   const Eigen::Vector3d u = any_perpendicular(axis);
   const Eigen::Vector3d w = axis.cross(u);
-  const SlabMoment lower = slab_moment(mesh, centre, axis, u, w, tip - zone, tip - 0.5 * zone);
-  const SlabMoment upper = slab_moment(mesh, centre, axis, u, w, tip - 0.5 * zone, tip);
-  double angle = major_angle(lower.spread + upper.spread);
+  const SlabSection lower = slab_section(mesh, centre, axis, u, w, tip - zone, tip - 0.5 * zone);
+  const SlabSection upper = slab_section(mesh, centre, axis, u, w, tip - 0.5 * zone, tip);
+  // A round or square point has no widest direction: x is then the first perpendicular of the
+  // input frame (any_perpendicular), not the rounding noise of an isotropic moment.
+  constexpr double kIsotropic = 1.001;
+  double angle = anisotropy(lower.spread + upper.spread) < kIsotropic ? 0.0 : major_angle(lower.spread + upper.spread);
   constexpr double kElongated = 1.5;
   if (anisotropy(lower.spread) > kElongated && anisotropy(upper.spread) > kElongated && upper.mean_t > lower.mean_t) {
     const double a_lower = major_angle(lower.spread), a_upper = major_angle(upper.spread);
@@ -221,21 +181,29 @@ double toothed_edge_sign(const TriangleMesh& mesh, const Eigen::Vector3d& x) {
 
 CanonicalFrame bit_frame(const TriangleMesh& mesh, const VolumeMoments& m, const Eigen::Matrix3d& axes,
                          const CanonicalFrameOptions& o) {
-  Eigen::Vector3d z = axes.col(2);  // largest spread: along the bit
-  if (z.dot(o.up) < 0.0) z = -z;
-  const AxialRange range = axial_range(mesh, m.centroid, z);
-  const double radius = max_radius(mesh, m.centroid, z);
+  // The principal axis nearest to `up`: the bit stands roughly upright, and a scanned bit's head
+  // can spread wider than its visible length (a self-feeding bit deep in its stand).
+  Eigen::Index along = 2;
+  (axes.transpose() * o.up).cwiseAbs().maxCoeff(&along);
+  Eigen::Vector3d principal = axes.col(along);
+  if (principal.dot(o.up) < 0.0) principal = -principal;
+  const BitAxis axis = bit_axis(mesh, m.centroid, principal);
+  const Eigen::Vector3d& z = axis.direction;
+  const AxialRange range = axial_range(mesh, axis.point, z);
+  const double radius = max_radius(mesh, axis.point, z);
   // The point of a bit (twist drill: about 0.3 D long) holds its orientation feature.
-  const Eigen::Vector3d x = canonical_sign(tip_width_direction(mesh, m.centroid, z, range.max, 0.6 * radius));
-  const Eigen::Vector3d origin = m.centroid + (range.min - o.hidden_length_mm) * z;
+  const Eigen::Vector3d x = canonical_sign(tip_width_direction(mesh, axis.point, z, range.max, 0.6 * radius));
+  const Eigen::Vector3d origin = axis.point + (range.min - o.hidden_length_mm) * z;
   CanonicalFrame frame;
   frame.canonical_from_input = frame_from(x, z, origin);
   frame.length_mm = range.max - range.min + o.hidden_length_mm;
   frame.diameter_mm = 2.0 * radius;
   frame.convention = fmt::format(
-      "z is the principal axis of inertia towards the tip, the origin is on it {:.3f} mm below the lowest visible "
-      "point (the given hidden shank length), x follows the widest direction of the point, and the sign of x is "
-      "arbitrary because bits are symmetric under a half turn.",
+      "z is {} towards the tip, the origin is on it {:.3f} mm below the lowest visible point (the given hidden shank "
+      "length), x follows the widest direction of the point, and the sign of x is arbitrary because bits are "
+      "symmetric under a half turn.",
+      axis.from_shank ? fmt::format("the line from the centre of the lowest {:.1f} mm of shank to the point", axis.shank_length_mm)
+                      : std::string("the principal axis of inertia (no round shank was found)"),
       o.hidden_length_mm);
   return frame;
 }

@@ -106,6 +106,31 @@ TEST(CanonicalFrame, SelfFeedingBitAxisAndOrigin) {
   EXPECT_NEAR(r.frame.length_mm, 90.0, 0.05);
 }
 
+// A self-feeding bit as a scan gives it: the lowest 25 mm of shank hidden in the stand (a flat
+// cut) and a hull bulge on one side of the head (1.6 % of the volume). Its visible part spreads
+// wider across the head than along it: the principal axis of largest spread lay across the head
+// (85.5 deg off), the one nearest to up was 4.5 deg off (session 14's scanned self-feeding bit was
+// 6.4 deg off); the line from the shank to the point is 0.02 deg off.
+TEST(CanonicalFrame, ScannedSelfFeedingBitWithAHullBulgeKeepsItsAxis) {
+  ttool::TriangleMesh model = catalogue_model("self_feeding_bit_50_90");
+  for (auto& v : model.vertices) v.z() = std::max(v.z(), 25.0);
+  model = ttool::test::merged(model, ttool::test::box({24.0, -3.0, 62.0}, {4.0, 6.0, 20.0}));
+  for (std::uint64_t seed : {7, 8}) {
+    const Eigen::Isometry3d input_from_canonical = random_motion(seed);
+    CanonicalFrameOptions options;
+    options.up = input_from_canonical.linear() * Eigen::Vector3d::UnitZ();
+    options.hidden_length_mm = 25.0;
+    const CanonicalFrame frame = canonical_frame(transformed_mesh(model, input_from_canonical), options);
+    const Eigen::Isometry3d error = frame.canonical_from_input * input_from_canonical;
+    const double axis_deg = degrees_between(error.linear() * Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitZ());
+    std::printf("[ figures  ] scanned self-feeding bit, seed %d: axis %.3f deg, origin %.3f mm, length %.3f mm\n",
+                static_cast<int>(seed), axis_deg, error.translation().norm(), frame.length_mm);
+    EXPECT_LT(axis_deg, 0.3);
+    EXPECT_LT(error.translation().norm(), 0.3);
+    EXPECT_NEAR(frame.length_mm, 90.0, 0.1);
+  }
+}
+
 TEST(CanonicalFrame, CircularSawBladeArborAxisCentreAndToothDirection) {
   const auto model = catalogue_model("circular_saw_blade_makita_190");
   for (std::uint64_t seed : {7, 8}) {
