@@ -32,8 +32,8 @@ double section_radius(const SlabSection& s) {
 }
 
 struct Step {
-  Eigen::Vector3d point, direction;
-  double shank_length = 0.0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero(), direction = Eigen::Vector3d::Zero();
+  double shank_length = 0.0;  // 0 when no shank or no point was found
 };
 
 // One refinement: the shank run and the point seen along `axis` through `origin`.
@@ -62,7 +62,6 @@ Step refine_once(const TriangleMesh& mesh, const Eigen::Vector3d& origin, const 
     end = t + slab;
   }
   Step step;
-  step.shank_length = end - start;
   if (!(area > 0.0)) return step;
   const Eigen::Vector3d shank_centre = weighted / area;
   const double point_zone = std::max(0.5, 0.01 * length);
@@ -70,6 +69,7 @@ Step refine_once(const TriangleMesh& mesh, const Eigen::Vector3d& origin, const 
   if (!(tip.area > 0.0)) return step;
   step.point = shank_centre;
   step.direction = (section_centre(tip, origin, axis, b) - shank_centre).normalized();
+  step.shank_length = end - start;
   return step;
 }
 
