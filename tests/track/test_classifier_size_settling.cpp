@@ -123,6 +123,27 @@ TEST(SizeSettling, TheContourFitPicksTheRenderedAugerSizeOverTheClassifiersTopCh
   }
 }
 
+TEST(SizeSettling, AFitTheTrackerWouldNotTrustKeepsTheClassifiersOrder) {
+  const AugerPair& p = pair();
+  // The workshop alone: the auger 2 m to the side, out of view.
+  TriangleMesh away = auger_like(34.0);
+  for (auto& v : away.vertices) v.x() += 2000.0;
+  const cv::Mat frame = render_tool(away);
+  const track::SettledRanking first = track::settle_size({{"auger_drill_bit_20_235", 0.55}, {"auger_drill_bit_34_235", 0.45}},
+                                                         p.tools(), camera(), truth(), frame);
+  ASSERT_EQ(first.candidates.size(), 2u);
+  const double score_20 = first.candidates[0].fit_score, score_34 = first.candidates[1].fit_score;
+  std::printf("no tool in view: contour scores %.4f (Ø20) and %.4f (Ø34)\n", score_20, score_34);
+  EXPECT_LT(std::max(score_20, score_34), track::TrackerConfig{}.freeze_below);
+  ASSERT_NE(score_20, score_34);
+  // The classifier puts the worse-fitting size first: a fit that decided would swap them.
+  const std::string worse = score_20 < score_34 ? "auger_drill_bit_20_235" : "auger_drill_bit_34_235";
+  const std::string better = score_20 < score_34 ? "auger_drill_bit_34_235" : "auger_drill_bit_20_235";
+  const track::SettledRanking s = track::settle_size({{worse, 0.55}, {better, 0.45}}, p.tools(), camera(), truth(), frame);
+  EXPECT_EQ(s.with_fit.front().tool_id, worse);
+  EXPECT_EQ(s.with_fit[1].tool_id, better);
+}
+
 TEST(SizeSettling, OnlyTheTopToolsTypologyIsRefined) {
   const AugerPair& p = pair();
   const std::vector<track::RankedTool> ranked = {

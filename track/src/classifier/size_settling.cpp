@@ -62,6 +62,8 @@ SettledRanking settle_size(const std::vector<RankedTool>& ranked, const Candidat
   // fit changes nothing.
   const auto best = std::max_element(result.candidates.begin(), result.candidates.end(),
                                      [](const FittedCandidate& a, const FittedCandidate& b) { return a.fit_score < b.fit_score; });
+  // A fit the tracker itself would not trust (FREEZE) decides nothing.
+  if (best->fit_score < options.tracker.freeze_below) return result;
   const auto winner = std::find_if(result.with_fit.begin(), result.with_fit.end(),
                                    [&](const RankedTool& r) { return r.tool_id == best->tool_id; });
   std::rotate(result.with_fit.begin(), winner, winner + 1);

@@ -60,6 +60,9 @@ std::vector<RankedTool> same_typology_candidates(const std::vector<RankedTool>& 
 
 // Refines each candidate from `initial_pose` on `bgr` (the camera's full, distorted frame) and
 // re-ranks. With a single candidate nothing is refined and both rankings are the classifier's.
+// When even the best fit scores under `options.tracker.freeze_below`, the score at which the
+// tracker stops trusting its own pose (a head hidden in the timber, the tool out of view), the
+// fit ranking is the classifier's too.
 SettledRanking settle_size(const std::vector<RankedTool>& ranked, const CandidateTools& tools, const Camera& camera,
                            const Pose& initial_pose, const cv::Mat& bgr, const SizeSettlingOptions& options = {});
 SettledRanking settle_size(const std::vector<RankedTool>& ranked, const ToolLibrary& library, const Camera& camera,
