@@ -64,6 +64,8 @@ classifier:
   background_image_probability: 0
   timber_probability: 0.5
   penetration: [0, 0.35]
+  # A bit in the wood leaves its bore, whose width shows the size when the head is hidden.
+  timber_bore: true
   clutter_boxes: 4
   augment:
     hue_shift_deg: 4
