@@ -12,6 +12,7 @@
 
 #include "bit/bit_axis.hpp"
 #include "disc/tooth_circle.hpp"
+#include "perpendicular_plane.hpp"
 #include "slab_section.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/mesh/parametric/typology_registry.hpp"
@@ -54,12 +55,6 @@ VolumeMoments volume_moments(const TriangleMesh& mesh) {
   m.centroid = reference + g;
   m.spread = second / volume - g * g.transpose();
   return m;
-}
-
-// An orthonormal basis whose z is `axis`; x and y are then fixed by the caller.
-Eigen::Vector3d any_perpendicular(const Eigen::Vector3d& axis) {
-  const Eigen::Vector3d helper = std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  return axis.cross(helper).normalized();
 }
 
 Eigen::Isometry3d frame_from(const Eigen::Vector3d& x, const Eigen::Vector3d& z, const Eigen::Vector3d& origin) {
@@ -115,12 +110,11 @@ double anisotropy(const Eigen::Matrix2d& spread) {
 // gives the same direction in both.
 Eigen::Vector3d tip_width_direction(const TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
                                     double tip, double zone) {
-  const Eigen::Vector3d u = any_perpendicular(axis);
-  const Eigen::Vector3d w = axis.cross(u);
+  const auto [u, w] = perpendicular_plane(axis);
   const SlabSection lower = slab_section(mesh, centre, axis, u, w, tip - zone, tip - 0.5 * zone);
   const SlabSection upper = slab_section(mesh, centre, axis, u, w, tip - 0.5 * zone, tip);
   // A round or square point has no widest direction: x is then the first perpendicular of the
-  // input frame (any_perpendicular), not the rounding noise of an isotropic moment.
+  // input frame (perpendicular_plane's u), not the rounding noise of an isotropic moment.
   constexpr double kIsotropic = 1.001;
   double angle = anisotropy(lower.spread + upper.spread) < kIsotropic ? 0.0 : major_angle(lower.spread + upper.spread);
   constexpr double kElongated = 1.5;
@@ -219,7 +213,7 @@ CanonicalFrame disc_frame(const TriangleMesh& mesh, const VolumeMoments& m, cons
   const double handedness = tooth_handedness(mesh, centre, z, radius);
   if (handedness < 0.0) z = -z;
   Eigen::Vector3d x = o.up - o.up.dot(z) * z;
-  if (x.norm() < 1e-6) x = any_perpendicular(z);
+  if (x.norm() < 1e-6) x = perpendicular_plane(z).u;
   x.normalize();
   const AxialRange range = axial_range(mesh, centre, z);
   CanonicalFrame frame;

@@ -4,24 +4,15 @@
 #include <cmath>
 #include <limits>
 
+#include "../perpendicular_plane.hpp"
 #include "../slab_section.hpp"
 
 namespace ttool::mesh {
 
 namespace {
 
-struct Basis {
-  Eigen::Vector3d u, w;
-};
-
-Basis perpendicular_basis(const Eigen::Vector3d& axis) {
-  const Eigen::Vector3d helper = std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d u = axis.cross(helper).normalized();
-  return {u, axis.cross(u)};
-}
-
 Eigen::Vector3d section_centre(const SlabSection& s, const Eigen::Vector3d& origin, const Eigen::Vector3d& axis,
-                               const Basis& b) {
+                               const PerpendicularPlane& b) {
   return origin + s.mean_t * axis + s.mean_q.x() * b.u + s.mean_q.y() * b.w;
 }
 
@@ -45,7 +36,7 @@ Step refine_once(const TriangleMesh& mesh, const Eigen::Vector3d& origin, const 
     hi = std::max(hi, t);
   }
   const double length = hi - lo;
-  const Basis b = perpendicular_basis(axis);
+  const PerpendicularPlane b = perpendicular_plane(axis);
   // The flat cut at the stand's top is a section of its own, and seen along a tilted first axis it
   // reaches a little way up: start above it.
   const double start = lo + std::max(2.0, 0.03 * length), slab = std::max(1.0, 0.01 * length);

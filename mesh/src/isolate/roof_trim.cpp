@@ -9,25 +9,16 @@
 #include <limits>
 #include <unordered_set>
 
+#include "../perpendicular_plane.hpp"
 #include "isolate_steps.hpp"
 
 namespace ttool::mesh::isolate_detail {
 
 namespace {
 
-struct PlaneAxes {
-  Eigen::Vector3d u, w;
-};
-
-PlaneAxes plane_axes(const Eigen::Vector3d& up) {
-  const Eigen::Vector3d helper = std::abs(up.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d u = up.cross(helper).normalized();
-  return {u, up.cross(u)};
-}
-
 // A cell's column across `up`: for the usual axis-aligned `up` it is exactly its (i, j) column,
 // because cell centres sit half a cell from the lattice lines measured from the grid origin.
-std::int64_t column_key(const OccupancyGrid& grid, const PlaneAxes& axes, const Eigen::Vector3d& centre) {
+std::int64_t column_key(const OccupancyGrid& grid, const PerpendicularPlane& axes, const Eigen::Vector3d& centre) {
   const Eigen::Vector3d d = (centre - grid.origin_mm) / grid.cell_mm;
   const auto a = static_cast<std::int64_t>(std::floor(d.dot(axes.u)));
   const auto b = static_cast<std::int64_t>(std::floor(d.dot(axes.w)));
@@ -38,7 +29,7 @@ std::int64_t column_key(const OccupancyGrid& grid, const PlaneAxes& axes, const 
 
 void trim_roof(OccupancyGrid& region, const Eigen::Vector3d& up, double cut_height, double roof_top) {
   if (!(roof_top > cut_height)) return;
-  const PlaneAxes axes = plane_axes(up);
+  const PerpendicularPlane axes = perpendicular_plane(up);
   // The tool's section: the first two cell layers at and above the roof's top.
   std::unordered_set<std::int64_t> footprint;
   for (int k = 0; k < region.size.z(); ++k)
@@ -81,7 +72,7 @@ RoofTrim close_given_cut(const OccupancyGrid& region, const Eigen::Vector3d& up,
     }
   }
   // The outline at the cut: side points in the band above it, in the plane across `up`.
-  const PlaneAxes axes = plane_axes(up);
+  const PerpendicularPlane axes = perpendicular_plane(up);
   std::vector<Eigen::Vector2d> outline, outward;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const double h = points[i].dot(up);
