@@ -29,6 +29,7 @@ struct Settings {
   std::vector<std::string> tools{"twist_drill_bit_32_165", "self_feeding_bit_40_90", "circular_saw_blade_makita_190"};
   int width = 1600, height = 1200;
   std::vector<int> ring_views{14, 14, 12};
+  std::vector<int> ring_elevations{25, 45, 65};
   int spp = 16;
   std::string work = std::string(TTOOL_BINARY_DIR) + "/bench-scan-capture";
   std::string data;
@@ -68,9 +69,8 @@ void run_or_throw(const std::string& command, const fs::path& log) {
 // the lens model stays exact (Camera::cropped / resized), only the sensor changes.
 std::string capture_recipe(const Settings& s, const std::string& board_yaml) {
   std::string rings;
-  const int elevations[] = {25, 45, 65};
   for (std::size_t i = 0; i < s.ring_views.size(); ++i) {
-    rings += fmt::format("    - {{elevation_deg: {}, views: {}}}\n", elevations[i], s.ring_views[i]);
+    rings += fmt::format("    - {{elevation_deg: {}, views: {}}}\n", s.ring_elevations[i], s.ring_views[i]);
   }
   int count = 0;
   for (int v : s.ring_views) count += v;
@@ -137,6 +137,10 @@ int main(int argc, char** argv) {
                  "ID=MM: a flat tool's thickness as a user measures it with a calliper, passed to its scan as "
                  "--plate-thickness MM (e.g. circular_saw_blade_makita_190=1.4)")
       ->allow_extra_args(false);
+  std::vector<std::string> ring_args;
+  app.add_option("--rings", ring_args,
+                 "Rings of photos as ELEVATION_DEG:VIEWS, comma-separated (default 25:14,45:14,65:12; --quick 25:8,45:8,65:8)")
+      ->delimiter(',');
   app.add_option("--spp", s.spp, "Samples per pixel of the renders")->capture_default_str();
   app.add_option("--work", s.work, "Scratch folder (renders are reused when their recipe is unchanged)")
       ->capture_default_str();
@@ -177,6 +181,20 @@ int main(int argc, char** argv) {
     s.ring_views = {8, 8, 8};
     s.spp = std::min(s.spp, 8);
     s.work += "-quick";
+  }
+  if (!ring_args.empty()) {
+    s.ring_views.clear();
+    s.ring_elevations.clear();
+    for (const std::string& a : ring_args) {
+      int elevation = 0, views = 0;
+      char tail = 0;
+      if (std::sscanf(a.c_str(), "%d:%d%c", &elevation, &views, &tail) != 2 || elevation < 5 || elevation > 89 || views < 1) {
+        std::fprintf(stderr, "error: --rings %s is not ELEVATION_DEG:VIEWS with an elevation of 5–89°; give e.g. 10:10,25:10,45:10,65:10.\n", a.c_str());
+        return 1;
+      }
+      s.ring_elevations.push_back(elevation);
+      s.ring_views.push_back(views);
+    }
   }
   try {
     if (s.data.empty()) {
