@@ -245,10 +245,10 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
   }
   if (o.plate_thickness_mm > 0.0) {
     r.plate = mesh::press_into_plate(tool, o.plate_thickness_mm);
-    spdlog::info("pressed {} points into a {:.2f} mm plate and dropped {} beyond its outline (the hull was {:.1f} mm "
-                 "thick); {} points left",
-                 r.plate->points_pressed, r.plate->thickness_mm, r.plate->points_dropped, r.plate->hull_thickness_mm,
-                 tool.points.size());
+    spdlog::info("pressed {} points of the flat part ({:.0f} mm of the tool's height) into a {:.2f} mm plate and dropped "
+                 "{} beyond its outline (the hull was {:.1f} mm thick); {} points left",
+                 r.plate->points_pressed, r.plate->flat_height_mm, r.plate->thickness_mm, r.plate->points_dropped,
+                 r.plate->hull_thickness_mm, tool.points.size());
   }
   if (shape == mesh::ToolShape::disc) {
     r.disc_clip = mesh::clip_to_tooth_circle(tool);
@@ -363,6 +363,7 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
                                                   {"hull_thickness_mm", r.plate->hull_thickness_mm},
                                                   {"points_pressed", r.plate->points_pressed},
                                                   {"points_dropped", r.plate->points_dropped},
+                                                  {"flat_height_mm", r.plate->flat_height_mm},
                                                   {"normal", {r.plate->normal.x(), r.plate->normal.y(), r.plate->normal.z()}}}
                                  : nlohmann::json(nullptr)},
                {"disc_clip", r.disc_clip ? nlohmann::json{{"tip_radius_mm", r.disc_clip->tip_radius_mm},

@@ -104,4 +104,89 @@ TEST(PlatePress, RefusesAThicknessThatIsNotOne) {
   EXPECT_THROW(ttool::mesh::press_into_plate(tool, std::nan("")), ttool::Error);
 }
 
+// A spade bit as carved: a round Ø8 shank up to 40 mm, then a paddle 25 mm wide whose carved
+// section is a lens 5.6 mm thick in the middle (the hull of a 2.5 mm paddle), up to 80 mm.
+struct CarvedSpade {
+  double shank_radius = 4.0, shank_top = 40.0, top = 80.0;
+  double half_width = 12.5, half_thick = 2.8;
+  double lens(double x) const { return half_thick * (1.0 - (x * x) / (half_width * half_width)); }
+};
+
+ttool::mesh::IsolatedTool carved_spade(const CarvedSpade& b) {
+  ttool::mesh::IsolatedTool tool;
+  tool.up = Eigen::Vector3d::UnitZ();
+  auto& g = tool.region;
+  g.cell_mm = 0.5;
+  g.origin_mm = Eigen::Vector3d(-15, -15, 0);
+  g.size = Eigen::Vector3i(60, 60, 162);
+  g.occupied.assign(static_cast<std::size_t>(g.size.prod()), 0);
+  for (int k = 0; k < g.size.z(); ++k)
+    for (int j = 0; j < g.size.y(); ++j)
+      for (int i = 0; i < g.size.x(); ++i) {
+        const Eigen::Vector3d c = g.centre(i, j, k);
+        if (c.z() > b.top) continue;
+        const bool in = c.z() <= b.shank_top ? std::hypot(c.x(), c.y()) <= b.shank_radius
+                                             : std::abs(c.x()) < b.half_width && std::abs(c.y()) <= b.lens(c.x());
+        if (in) g.occupied[g.index(i, j, k)] = 1;
+      }
+  for (double z = 0.25; z < b.shank_top; z += 0.5)
+    for (int a = 0; a < 50; ++a) {
+      const Eigen::Vector3d radial(std::cos(2 * M_PI * a / 50), std::sin(2 * M_PI * a / 50), 0);
+      tool.points.push_back(b.shank_radius * radial + Eigen::Vector3d(0, 0, z));
+      tool.normals.push_back(radial);
+    }
+  for (double z = b.shank_top + 0.25; z < b.top; z += 0.5)
+    for (double x = -b.half_width + 0.25; x < b.half_width; x += 0.5)
+      for (double side : {1.0, -1.0}) {
+        tool.points.emplace_back(x, side * b.lens(x), z);
+        tool.normals.emplace_back(0, side, 0);
+      }
+  return tool;
+}
+
+TEST(PlatePress, PressesASpadesPaddleAndLeavesItsRoundShank) {
+  const CarvedSpade spade;
+  ttool::mesh::IsolatedTool tool = carved_spade(spade);
+  const ttool::mesh::PlateFit fit = ttool::mesh::press_into_plate(tool, 2.5);
+  EXPECT_GT(std::abs(fit.normal.y()), 0.999) << "the paddle's normal";
+  EXPECT_NEAR(fit.flat_height_mm, spade.top - spade.shank_top, 2.0) << "only the paddle's heights are flat";
+  double paddle_worst = 0.0, shank_radius_low = 1e9, shank_radius_high = 0.0;
+  for (const auto& p : tool.points) {
+    if (p.z() > spade.shank_top + 1.0) paddle_worst = std::max(paddle_worst, std::abs(p.y()));
+    if (p.z() < spade.shank_top - 1.0) {
+      shank_radius_low = std::min(shank_radius_low, std::hypot(p.x(), p.y()));
+      shank_radius_high = std::max(shank_radius_high, std::hypot(p.x(), p.y()));
+    }
+  }
+  EXPECT_LT(paddle_worst, 1.25 + 0.05) << "the paddle within the 2.5 mm slab";
+  EXPECT_NEAR(shank_radius_low, spade.shank_radius, 1e-9) << "the shank is not pressed";
+  EXPECT_NEAR(shank_radius_high, spade.shank_radius, 1e-9);
+}
+
+TEST(PlatePress, PressesAToolFlatOverMostOfItsHeightWhole) {
+  // A blade's slabs just above the stand also hold the stand's corners: not flat, pressed anyway.
+  CarvedSpade blade;
+  blade.shank_top = 8.0;
+  blade.shank_radius = 6.0;
+  ttool::mesh::IsolatedTool tool = carved_spade(blade);
+  // A cap at the cut, below the lowest cells' centres (0.25 mm).
+  for (double x = -5.0; x <= 5.0; x += 0.5) {
+    tool.points.emplace_back(x, 3.0, 0.1);
+    tool.normals.emplace_back(0, 0, -1);
+  }
+  const ttool::mesh::PlateFit fit = ttool::mesh::press_into_plate(tool, 2.5);
+  EXPECT_NEAR(fit.flat_height_mm, blade.top, 1.0);
+  EXPECT_EQ(fit.points_dropped, 0u);
+  double worst = 0.0;
+  for (const auto& p : tool.points) worst = std::max(worst, std::abs(p.y()));
+  EXPECT_LT(worst, 1.25 + 0.05) << "every point, the block's and the cap's too, within the slab";
+}
+
+TEST(PlatePress, RefusesAToolWithNoFlatPart) {
+  CarvedSpade round;
+  round.shank_top = round.top;  // a shank alone
+  ttool::mesh::IsolatedTool tool = carved_spade(round);
+  EXPECT_THROW(ttool::mesh::press_into_plate(tool, 2.5), ttool::Error);
+}
+
 }  // namespace

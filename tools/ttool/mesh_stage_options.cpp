@@ -31,8 +31,9 @@ void add_mesh_stage_options(CLI::App* command, MeshStageCliOptions& o, bool requ
       ->capture_default_str()
       ->check(CLI::Range(0.0, 500.0));
   command->add_option("--plate-thickness", o.plate_thickness_mm,
-                      "A flat tool's (saw blade's, chain bar's) thickness, mm, as a calliper measures it: the hull "
-                      "is pressed to it, since no photo sees the blade edge-on (0: not a flat tool)")
+                      "The thickness, mm, of a flat tool (saw blade, chain bar) or flat part (a spade bit's paddle), "
+                      "as a calliper measures it: the flat part of the hull is pressed to it, since no photo sees it "
+                      "edge-on (0: nothing flat)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 50.0));
   command->add_option("--voxel", o.voxel_mm, "Finest carving cell, mm")->capture_default_str()->check(CLI::Range(0.05, 5.0));

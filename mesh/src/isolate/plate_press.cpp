@@ -1,8 +1,10 @@
 #include <fmt/format.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <vector>
 
 #include "ttool/core/error.hpp"
 #include "ttool/mesh/plate.hpp"
@@ -35,6 +37,75 @@ bool near_region(const OccupancyGrid& region, const Eigen::Vector3d& p) {
       for (int dx = -1; dx <= 1; ++dx)
         if (region.at(c.x() + dx, c.y() + dy, c.z() + dz)) return true;
   return false;
+}
+
+// A plate's section across the up direction is a strip; a round shank's is a disc. A slab counts
+// as flat when the spread of its cells across its long direction is under this share of the spread
+// along it (a 25 x 5.6 mm carved spade paddle: 0.22; a round shank: 1).
+constexpr double kFlatSpreadRatio = 0.4;
+constexpr double kSlabMm = 1.0;
+// A tool flat over most of its height is a plate throughout: a blade's slabs just above the stand
+// also hold the stand's corners (the roof trim), which are not flat but must be pressed too.
+constexpr double kPlateShare = 0.75;
+
+struct FlatSlabs {
+  double base_mm = 0.0;     // height of slab 0
+  std::vector<char> flat;   // per slab of kSlabMm along `up`
+  // Surface points lie up to half a cell beyond the cells' centres: they take the end slab's flag.
+  bool contains(double height) const {
+    if (flat.empty()) return false;
+    const long k = static_cast<long>(std::floor((height - base_mm) / kSlabMm));
+    return flat[static_cast<std::size_t>(std::clamp(k, 0L, static_cast<long>(flat.size()) - 1))] != 0;
+  }
+};
+
+// Which heights of the carved region are flat: a blade standing in the stand is flat at every
+// height, a spade bit only above its shank, where the paddle is.
+FlatSlabs flat_slabs(const OccupancyGrid& region, const Eigen::Vector3d& up) {
+  std::vector<Eigen::Vector3d> cells;
+  for (int k = 0; k < region.size.z(); ++k)
+    for (int j = 0; j < region.size.y(); ++j)
+      for (int i = 0; i < region.size.x(); ++i)
+        if (region.occupied[region.index(i, j, k)]) cells.push_back(region.centre(i, j, k));
+  FlatSlabs slabs;
+  if (cells.empty()) return slabs;
+  double lowest = cells.front().dot(up), highest = lowest;
+  for (const auto& c : cells) {
+    lowest = std::min(lowest, c.dot(up));
+    highest = std::max(highest, c.dot(up));
+  }
+  slabs.base_mm = lowest;
+  const auto count = static_cast<std::size_t>(std::floor((highest - lowest) / kSlabMm)) + 1;
+  std::vector<std::vector<Eigen::Vector3d>> by_slab(count);
+  for (const auto& c : cells) by_slab[std::min(count - 1, static_cast<std::size_t>((c.dot(up) - lowest) / kSlabMm))].push_back(c);
+  slabs.flat.assign(count, 0);
+  std::size_t filled = 0, flat = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (by_slab[k].size() < 3) continue;
+    const Moments m = moments(by_slab[k]);
+    // The section's scatter across `up`: project out the (thin) slab's own direction.
+    const Eigen::Matrix3d project = Eigen::Matrix3d::Identity() - up * up.transpose();
+    const Eigen::Matrix3d across = project * m.scatter * project;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(across);
+    const double along = eig.eigenvalues()(2), narrow = eig.eigenvalues()(1);
+    slabs.flat[k] = along > 0.0 && std::sqrt(std::max(narrow, 0.0) / along) < kFlatSpreadRatio;
+    ++filled;
+    flat += slabs.flat[k] ? 1 : 0;
+  }
+  if (filled > 0 && static_cast<double>(flat) >= kPlateShare * static_cast<double>(filled))
+    std::fill(slabs.flat.begin(), slabs.flat.end(), 1);
+  return slabs;
+}
+
+OccupancyGrid keep_heights(const OccupancyGrid& region, const Eigen::Vector3d& up, const FlatSlabs& slabs) {
+  OccupancyGrid kept = region;
+  for (int k = 0; k < region.size.z(); ++k)
+    for (int j = 0; j < region.size.y(); ++j)
+      for (int i = 0; i < region.size.x(); ++i) {
+        const std::size_t at = region.index(i, j, k);
+        if (kept.occupied[at] && !slabs.contains(region.centre(i, j, k).dot(up))) kept.occupied[at] = 0;
+      }
+  return kept;
 }
 
 }  // namespace
@@ -90,8 +161,16 @@ PlateFit press_into_plate(IsolatedTool& tool, double thickness_mm) {
                             "calliper measures it, e.g. --plate-thickness 1.4.",
                             thickness_mm));
   }
-  PlateFit fit = fit_plate_midplane(tool.region);
+  const FlatSlabs slabs = flat_slabs(tool.region, tool.up);
+  const OccupancyGrid flat_region = keep_heights(tool.region, tool.up, slabs);
+  if (flat_region.count() < 3) {
+    throw Error(fmt::format("--plate-thickness {} mm was given but no part of the carved tool is flat (every section "
+                            "across it is as wide one way as the other); leave the option out for a round tool.",
+                            thickness_mm));
+  }
+  PlateFit fit = fit_plate_midplane(flat_region);
   fit.thickness_mm = thickness_mm;
+  for (char f : slabs.flat) fit.flat_height_mm += f ? kSlabMm : 0.0;
   const double half = 0.5 * thickness_mm;
   const bool with_normals = tool.normals.size() == tool.points.size();
   std::size_t kept = 0;
@@ -99,7 +178,7 @@ PlateFit press_into_plate(IsolatedTool& tool, double thickness_mm) {
     Eigen::Vector3d p = tool.points[i];
     Eigen::Vector3d n = with_normals ? tool.normals[i] : Eigen::Vector3d::Zero();
     const double h = (p - fit.centre_mm).dot(fit.normal);
-    if (std::abs(h) > half) {
+    if (std::abs(h) > half && slabs.contains(p.dot(tool.up))) {
       // Off the plane the lens reaches beyond the blade's outline (only the views that see that
       // point edge-on could carve it); the outline is where the lens crosses the mid-plane.
       const Eigen::Vector3d on_mid_plane = p - h * fit.normal;

@@ -20,6 +20,7 @@ struct PlateFit {
   double hull_thickness_mm = 0.0;  // the hull's largest extent along the normal, before
   std::size_t points_pressed = 0;  // points moved onto a face
   std::size_t points_dropped = 0;  // off-plane points beyond the outline at the mid-plane
+  double flat_height_mm = 0.0;     // how much of the tool's height is flat, and so pressed
 };
 
 // The mid-plane of a thin part's carved region: the normal is the direction of least spread of
@@ -29,8 +30,11 @@ PlateFit fit_plate_midplane(const OccupancyGrid& region);
 
 // Moves every surface point of `tool` farther than thickness/2 from the mid-plane onto the face
 // on its side, with that face's normal, and drops those whose foot on the mid-plane lies outside
-// the carved region there (the lens reaches past the blade's rim off the plane). Throws
-// ttool::Error for a thickness that is not positive.
+// the carved region there (the lens reaches past the blade's rim off the plane). Only the flat
+// part is pressed: the heights (along tool.up) where the region's section is a strip, so a spade
+// bit's paddle is pressed and its round shank is not; the mid-plane is fitted to that part alone.
+// A tool flat over three quarters of its height or more (a blade) is pressed whole.
+// Throws ttool::Error for a thickness that is not positive, or when no part of the tool is flat.
 PlateFit press_into_plate(IsolatedTool& tool, double thickness_mm);
 
 // A circular saw blade ends at the circle through its tooth tips. Above the stand the carving
