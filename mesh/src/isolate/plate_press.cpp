@@ -80,11 +80,11 @@ FlatSlabs flat_slabs(const OccupancyGrid& region, const Eigen::Vector3d& up) {
   for (const auto& c : cells) by_slab[std::min(count - 1, static_cast<std::size_t>((c.dot(up) - lowest) / kSlabMm))].push_back(c);
   slabs.flat.assign(count, 0);
   std::size_t filled = 0, flat = 0;
+  // The section's scatter across `up`: the (thin) slab's own direction projected out.
+  const Eigen::Matrix3d project = Eigen::Matrix3d::Identity() - up * up.transpose();
   for (std::size_t k = 0; k < count; ++k) {
     if (by_slab[k].size() < 3) continue;
     const Moments m = moments(by_slab[k]);
-    // The section's scatter across `up`: project out the (thin) slab's own direction.
-    const Eigen::Matrix3d project = Eigen::Matrix3d::Identity() - up * up.transpose();
     const Eigen::Matrix3d across = project * m.scatter * project;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(across);
     const double along = eig.eigenvalues()(2), narrow = eig.eigenvalues()(1);
@@ -161,6 +161,7 @@ PlateFit press_into_plate(IsolatedTool& tool, double thickness_mm) {
                             "calliper measures it, e.g. --plate-thickness 1.4.",
                             thickness_mm));
   }
+  if (tool.region.count() < 3) fit_plate_midplane(tool.region);  // throws: too few cells for any plate
   const FlatSlabs slabs = flat_slabs(tool.region, tool.up);
   const OccupancyGrid flat_region = keep_heights(tool.region, tool.up, slabs);
   if (flat_region.count() < 3) {
