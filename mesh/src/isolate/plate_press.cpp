@@ -39,6 +39,22 @@ bool near_region(const OccupancyGrid& region, const Eigen::Vector3d& p) {
   return false;
 }
 
+std::vector<Eigen::Vector3d> occupied_centres(const OccupancyGrid& region) {
+  std::vector<Eigen::Vector3d> cells;
+  for (int k = 0; k < region.size.z(); ++k)
+    for (int j = 0; j < region.size.y(); ++j)
+      for (int i = 0; i < region.size.x(); ++i)
+        if (region.occupied[region.index(i, j, k)]) cells.push_back(region.centre(i, j, k));
+  return cells;
+}
+
+void require_plate_cells(std::size_t cells) {
+  if (cells < 3) {
+    throw Error(fmt::format("fit_plate_midplane: the carved region holds {} cells, too few for a plate; check the masks.",
+                            cells));
+  }
+}
+
 // A plate's section across the up direction is a strip; a round shank's is a disc. A slab counts
 // as flat when the spread of its cells across its long direction is under this share of the spread
 // along it (a 25 x 5.6 mm carved spade paddle: 0.22; a round shank: 1).
@@ -61,12 +77,7 @@ struct FlatSlabs {
 
 // Which heights of the carved region are flat: a blade standing in the stand is flat at every
 // height, a spade bit only above its shank, where the paddle is.
-FlatSlabs flat_slabs(const OccupancyGrid& region, const Eigen::Vector3d& up) {
-  std::vector<Eigen::Vector3d> cells;
-  for (int k = 0; k < region.size.z(); ++k)
-    for (int j = 0; j < region.size.y(); ++j)
-      for (int i = 0; i < region.size.x(); ++i)
-        if (region.occupied[region.index(i, j, k)]) cells.push_back(region.centre(i, j, k));
+FlatSlabs flat_slabs(const std::vector<Eigen::Vector3d>& cells, const Eigen::Vector3d& up) {
   FlatSlabs slabs;
   if (cells.empty()) return slabs;
   double lowest = cells.front().dot(up), highest = lowest;
@@ -97,29 +108,8 @@ FlatSlabs flat_slabs(const OccupancyGrid& region, const Eigen::Vector3d& up) {
   return slabs;
 }
 
-OccupancyGrid keep_heights(const OccupancyGrid& region, const Eigen::Vector3d& up, const FlatSlabs& slabs) {
-  OccupancyGrid kept = region;
-  for (int k = 0; k < region.size.z(); ++k)
-    for (int j = 0; j < region.size.y(); ++j)
-      for (int i = 0; i < region.size.x(); ++i) {
-        const std::size_t at = region.index(i, j, k);
-        if (kept.occupied[at] && !slabs.contains(region.centre(i, j, k).dot(up))) kept.occupied[at] = 0;
-      }
-  return kept;
-}
-
-}  // namespace
-
-PlateFit fit_plate_midplane(const OccupancyGrid& region) {
-  std::vector<Eigen::Vector3d> cells;
-  for (int k = 0; k < region.size.z(); ++k)
-    for (int j = 0; j < region.size.y(); ++j)
-      for (int i = 0; i < region.size.x(); ++i)
-        if (region.occupied[region.index(i, j, k)]) cells.push_back(region.centre(i, j, k));
-  if (cells.size() < 3) {
-    throw Error(fmt::format("fit_plate_midplane: the carved region holds {} cells, too few for a plate; check the masks.",
-                            cells.size()));
-  }
+// The mid-plane of cells (centres) of size cell_mm; at least 3 of them.
+PlateFit fit_to_cells(const std::vector<Eigen::Vector3d>& cells, double cell_mm) {
   const Moments all = moments(cells);
   PlateFit fit;
   fit.normal = least_spread(all.scatter);
@@ -132,17 +122,17 @@ PlateFit fit_plate_midplane(const OccupancyGrid& region) {
   double lowest = 0.0, highest = 0.0;
   for (const auto& c : cells) {
     const Eigen::Vector3d d = c - all.mean;
-    const std::pair<long, long> bin{std::lround(d.dot(u) / region.cell_mm), std::lround(d.dot(v) / region.cell_mm)};
+    const std::pair<long, long> bin{std::lround(d.dot(u) / cell_mm), std::lround(d.dot(v) / cell_mm)};
     const double h = d.dot(fit.normal);
     auto [it, fresh] = columns.emplace(bin, std::make_pair(h, h));
     if (!fresh) it->second = {std::min(it->second.first, h), std::max(it->second.second, h)};
     lowest = std::min(lowest, h);
     highest = std::max(highest, h);
   }
-  fit.hull_thickness_mm = highest - lowest + region.cell_mm;
+  fit.hull_thickness_mm = highest - lowest + cell_mm;
   std::vector<Eigen::Vector3d> middles;
   for (const auto& [bin, span] : columns) {
-    middles.push_back(all.mean + region.cell_mm * (bin.first * u + bin.second * v) +
+    middles.push_back(all.mean + cell_mm * (bin.first * u + bin.second * v) +
                       0.5 * (span.first + span.second) * fit.normal);
   }
   if (middles.size() >= 3) {
@@ -155,21 +145,32 @@ PlateFit fit_plate_midplane(const OccupancyGrid& region) {
   return fit;
 }
 
+}  // namespace
+
+PlateFit fit_plate_midplane(const OccupancyGrid& region) {
+  const std::vector<Eigen::Vector3d> cells = occupied_centres(region);
+  require_plate_cells(cells.size());
+  return fit_to_cells(cells, region.cell_mm);
+}
+
 PlateFit press_into_plate(IsolatedTool& tool, double thickness_mm) {
   if (!(std::isfinite(thickness_mm) && thickness_mm > 0.0)) {
     throw Error(fmt::format("the plate thickness {} mm is not a thickness; give the blade's thickness in mm as a "
                             "calliper measures it, e.g. --plate-thickness 1.4.",
                             thickness_mm));
   }
-  if (tool.region.count() < 3) fit_plate_midplane(tool.region);  // throws: too few cells for any plate
-  const FlatSlabs slabs = flat_slabs(tool.region, tool.up);
-  const OccupancyGrid flat_region = keep_heights(tool.region, tool.up, slabs);
-  if (flat_region.count() < 3) {
+  const std::vector<Eigen::Vector3d> cells = occupied_centres(tool.region);
+  require_plate_cells(cells.size());
+  const FlatSlabs slabs = flat_slabs(cells, tool.up);
+  std::vector<Eigen::Vector3d> flat_cells;
+  for (const auto& c : cells)
+    if (slabs.contains(c.dot(tool.up))) flat_cells.push_back(c);
+  if (flat_cells.size() < 3) {
     throw Error(fmt::format("--plate-thickness {} mm was given but no part of the carved tool is flat (every section "
                             "across it is as wide one way as the other); leave the option out for a round tool.",
                             thickness_mm));
   }
-  PlateFit fit = fit_plate_midplane(flat_region);
+  PlateFit fit = fit_to_cells(flat_cells, tool.region.cell_mm);
   fit.thickness_mm = thickness_mm;
   for (char f : slabs.flat) fit.flat_height_mm += f ? kSlabMm : 0.0;
   const double half = 0.5 * thickness_mm;
