@@ -121,7 +121,7 @@ std::vector<mesh::Silhouette> user_masks(const Photos& photos, const fs::path& d
       throw Error(fmt::format("the mask {} is missing; give one NAME.png per registered photo in {} (white = tool).",
                               file.string(), dir.string()));
     }
-    out.push_back({mesh::read_user_mask(file, photos.views[i].camera), 1.0, "user-supplied"});
+    out.push_back({mesh::read_user_mask(file, photos.views[i].camera), 1.0, "user-supplied", cv::Mat()});
   }
   return out;
 }
@@ -221,7 +221,7 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
   std::vector<mesh::HullView> hull_views;
   for (std::size_t i = 0; i < photos.views.size(); ++i) {
     hull_views.push_back({photos.views[i].camera, photos.views[i].camera_from_world, r.silhouettes[i].mask,
-                          r.silhouettes[i].confidence});
+                          r.silhouettes[i].confidence, r.silhouettes[i].doubt});
   }
   mesh::HullOptions hull = o.hull;
   hull.bounds_mm = volume.box_mm;

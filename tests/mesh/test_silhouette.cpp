@@ -263,6 +263,43 @@ TEST(Silhouette, ANarrowStripThatBlocksTheTableIsDefiniteObjectInItsMiddle) {
   EXPECT_EQ(definite_object_in_strip(5, 3), 0);
 }
 
+// Beside the mask, background that unpatterned print vouches for by its colour alone (a dark tool
+// over black ink reads as ink) is doubtful; a patterned window, a pixel far from the mask, one the
+// mask covers and one outside the volume are not.
+TEST(Silhouette, BackgroundOnlyItsColourDecidedIsDoubtfulNearTheMask) {
+  const cv::Size size(200, 100);
+  mesh::ExpectedBoard expected;
+  expected.luminance = cv::Mat::zeros(size, CV_32FC1);  // left half: solid ink
+  for (int y = 0; y < size.height; ++y) {
+    for (int x = 100; x < size.width; ++x) expected.luminance.at<float>(y, x) = ((x / 2 + y / 2) % 2) ? 1.0f : 0.0f;
+  }
+  expected.on_page = cv::Mat(size, CV_8UC1, cv::Scalar(255));
+  mesh::PixelRays rays;
+  rays.in_volume = cv::Mat(size, CV_8UC1, cv::Scalar(255));
+  rays.in_volume(cv::Rect(0, 90, 200, 10)).setTo(0);
+  cv::Mat verdicts(size, CV_8UC1, cv::Scalar(mesh::kBoard));
+  verdicts.at<std::uint8_t>(50, 10) = mesh::kUndecided;  // far from the mask
+  verdicts.at<std::uint8_t>(20, 90) = mesh::kUndecided;
+  cv::Mat mask = cv::Mat::zeros(size, CV_8UC1);
+  mask(cv::Rect(80, 10, 40, 80)).setTo(255);  // across both halves
+  mesh::SilhouetteOptions options;
+  options.doubt_band_px = 12;
+  const cv::Mat doubt = mesh::doubtful_background(mask, verdicts, expected, rays, options);
+
+  EXPECT_EQ(doubt.at<std::uint8_t>(50, 75), 255) << "ink 5 px left of the mask";
+  EXPECT_EQ(doubt.at<std::uint8_t>(50, 69), 255) << "ink 11 px left of the mask";
+  EXPECT_EQ(doubt.at<std::uint8_t>(50, 66), 0) << "ink 14 px from the mask, beyond the band";
+  EXPECT_EQ(doubt.at<std::uint8_t>(50, 10), 0) << "undecided but far from the mask";
+  EXPECT_EQ(doubt.at<std::uint8_t>(50, 125), 0) << "board by the pattern";
+  EXPECT_EQ(doubt.at<std::uint8_t>(50, 100), 0) << "inside the mask";
+  EXPECT_EQ(doubt.at<std::uint8_t>(92, 75), 0) << "outside the volume";
+  EXPECT_EQ(doubt.at<std::uint8_t>(5, 90), 255) << "ink above the mask";
+  const cv::Mat right = doubt(cv::Rect(104, 0, 96, 100));
+  EXPECT_EQ(cv::countNonZero(right), 0) << "no doubt where the print is patterned";
+  options.doubt_band_px = 0;
+  EXPECT_EQ(cv::countNonZero(mesh::doubtful_background(mask, verdicts, expected, rays, options)), 0);
+}
+
 TEST(Silhouette, WrongPhotoSizeIsRefused) {
   const auto scene = photograph(test::camera_looking_at_board(40.0, 10.0, 300.0), 0.0, 0.0);
   cv::Mat small;

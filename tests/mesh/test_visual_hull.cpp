@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <unordered_map>
 
+#include <opencv2/imgproc.hpp>
+
 #include "test_visual_hull_fixtures.hpp"
 #include "ttool/core/error.hpp"
 #include "ttool/mesh/visual_hull.hpp"
@@ -209,6 +211,52 @@ TEST(VisualHull, ThreeWrongMasksOfTwentyFourDoNotEatTheModel) {
   print_errors("3 bitten masks, 3 disagreeing views allowed", r, ranked);
   EXPECT_GT(r.most_inside, -0.1);
   EXPECT_LT(r.p95_abs, 3.0);
+}
+
+// A dark tool over black ink reads as ink: such a bite is marked doubtful by the silhouette stage,
+// and then it carves only when more than max_doubtful_disagreeing_views views agree.
+TEST(VisualHull, BitesMarkedDoubtfulNeedMoreViewsToCarve) {
+  const PrismScene& scene = prism_scene();
+  std::vector<tmesh::HullView> views = own_copy(scene.views);
+  std::mt19937 rng(3);
+  const std::vector<int> bitten{4, 13, 21};
+  for (const int v : bitten) {
+    tmesh::HullView& view = views[static_cast<std::size_t>(v)];
+    const cv::Mat whole = view.mask.clone();
+    tt::bite_mask(view.mask, 3, 15.0, 30.0, rng);  // 3–6 mm bites
+    view.doubt = whole & ~view.mask;
+  }
+  const auto carve = [&](const std::vector<tmesh::HullView>& given, int doubtful) {
+    tmesh::HullOptions o = scene.options();
+    o.voxel_mm = 1.0;
+    o.max_disagreeing_views = 0;
+    o.max_doubtful_disagreeing_views = doubtful;
+    return tmesh::carve_visual_hull(given, o);
+  };
+  const tmesh::CarvedHull ignoring = carve(views, -1);
+  const tt::PointErrors ignored = tt::hull_errors(ignoring.points, scene.truth);
+  print_errors("3 bites marked doubtful, doubt ignored", ignored, ignoring);
+  EXPECT_LT(ignored.most_inside, -1.0) << "the bites must eat the hull when the doubt is ignored";
+
+  const tmesh::CarvedHull heeding = carve(views, 3);
+  const tt::PointErrors heeded = tt::hull_errors(heeding.points, scene.truth);
+  print_errors("3 bites marked doubtful, up to 3 doubtful views", heeded, heeding);
+  EXPECT_GT(heeded.most_inside, -0.1);
+  EXPECT_LT(heeded.p95_abs, 0.6);
+
+  // The same bites with the doubt elsewhere (a ring round the mask): they carve as before.
+  std::vector<tmesh::HullView> misplaced = own_copy(views);
+  for (const int v : bitten) {
+    tmesh::HullView& view = misplaced[static_cast<std::size_t>(v)];
+    cv::Mat grown;
+    cv::dilate(view.mask, grown, cv::Mat::ones(9, 9, CV_8U));
+    view.doubt = grown & ~view.mask;
+    view.doubt.setTo(0, views[static_cast<std::size_t>(v)].doubt);
+  }
+  const tmesh::CarvedHull misled = carve(misplaced, 3);
+  const tt::PointErrors elsewhere = tt::hull_errors(misled.points, scene.truth);
+  print_errors("3 bites, doubt elsewhere", elsewhere, misled);
+  EXPECT_LT(elsewhere.most_inside, -1.0);
 }
 
 TEST(VisualHull, SameInputGivesIdenticalPointsWhateverTheThreads) {

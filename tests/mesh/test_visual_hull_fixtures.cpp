@@ -157,7 +157,7 @@ Eigen::Vector3d ExactConvexHull::exit_point(const Eigen::Vector3d& inside_point,
 std::vector<mesh::HullView> hull_views(const ConvexSolid& solid, const RingCameras& rings) {
   std::vector<mesh::HullView> views;
   for (std::size_t v = 0; v < rings.cameras.size(); ++v) {
-    mesh::HullView view{rings.cameras[v], rings.camera_from_world[v], convex_mask(solid, rings.cameras[v], rings.camera_from_world[v]), 1.0};
+    mesh::HullView view{rings.cameras[v], rings.camera_from_world[v], convex_mask(solid, rings.cameras[v], rings.camera_from_world[v]), 1.0, cv::Mat()};
     views.push_back(view);
   }
   return views;

@@ -93,8 +93,8 @@ const Capture& capture() {
       cv::Mat mask(frame.render.height, frame.render.width, CV_8U);
       for (std::size_t i = 0; i < full.size(); ++i) mask.data[i] = full[i] ? 255 : 0;
       const Eigen::Isometry3d camera_from_world = frame.world_from_camera.inverse();
-      c.tool_views.push_back({frame.camera, camera_from_world, mask, 1.0});
-      c.stand_views.push_back({frame.camera, camera_from_world, mask | stand_mask(frame.camera, camera_from_world, c.centre), 1.0});
+      c.tool_views.push_back({frame.camera, camera_from_world, mask, 1.0, cv::Mat()});
+      c.stand_views.push_back({frame.camera, camera_from_world, mask | stand_mask(frame.camera, camera_from_world, c.centre), 1.0, cv::Mat()});
     }
     c.render_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return c;

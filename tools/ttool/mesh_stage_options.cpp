@@ -45,6 +45,12 @@ void add_mesh_stage_options(CLI::App* command, MeshStageCliOptions& o, bool requ
                       "carve exactly)")
       ->capture_default_str()
       ->check(CLI::Range(-1, 100));
+  command->add_option("--doubtful-views", o.doubtful_views,
+                      "Silhouettes a point may fall outside in all and stay in the hull, when beyond "
+                      "--disagreeing-views of them exclude it only by background that its colour alone decided "
+                      "(-1: as --disagreeing-views; docs/carving.md)")
+      ->capture_default_str()
+      ->check(CLI::Range(-1, 100));
   command->add_option("--mask-grow", o.mask_grow_px,
                       "Grow every segmented mask by this many pixels before carving (a missed tool pixel cuts the "
                       "hull, an extra one rarely survives the other views)")
@@ -70,6 +76,7 @@ scan::MeshStageOptions to_mesh_stage_options(const MeshStageCliOptions& o) {
   s.wrap.max_triangles = o.triangles;
   s.wrap.alpha_mm = o.alpha_mm;
   s.hull.max_disagreeing_views = o.disagreeing_views;
+  s.hull.max_doubtful_disagreeing_views = o.doubtful_views;
   s.silhouettes.dilate_px = o.mask_grow_px;
   s.overwrite = o.overwrite;
   s.write_report = !o.no_report;

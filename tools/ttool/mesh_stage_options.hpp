@@ -19,6 +19,7 @@ struct MeshStageCliOptions {
   double alpha_mm = 0.0;  // 0: automatic (docs/wrap.md)
   // 1, not the library's automatic -1: measured better on rendered captures (docs/scan.md).
   int disagreeing_views = 1;
+  int doubtful_views = -1;
   int mask_grow_px = 0;
   std::size_t triangles = 20000;
   bool overwrite = false;

@@ -103,6 +103,7 @@ Silhouette segment_with_cues(const cv::Mat& bgr, const ViewCues& cues, const cv:
     mask.setTo(0, cues.rays.in_volume == 0);
   }
   result.mask = mask;
+  result.doubt = doubtful_background(mask, cues.verdicts, cues.expected, cues.rays, options);
   const SilhouetteEvidence evidence = gather_evidence(mask, cues.verdicts, cues.expected, cues.fit, cues.rays);
   result.confidence = silhouette_confidence(evidence, options, result.note);
   return result;

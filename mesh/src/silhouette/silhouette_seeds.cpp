@@ -116,4 +116,25 @@ cv::Mat silhouette_seeds(const cv::Mat& verdicts, const PixelRays& rays, const S
   return seeds;
 }
 
+cv::Mat doubtful_background(const cv::Mat& mask, const cv::Mat& verdicts, const ExpectedBoard& expected,
+                            const PixelRays& rays, const SilhouetteOptions& options) {
+  cv::Mat doubt = cv::Mat::zeros(mask.size(), CV_8UC1);
+  if (options.doubt_band_px <= 0 || cv::countNonZero(mask) == 0) return doubt;
+  const int window = std::max(3, options.texture_window_px | 1);
+  const cv::Mat& e = expected.luminance;
+  const cv::Mat mean_e = box_mean(e, window);
+  const cv::Mat mean_ee = box_mean(e.mul(e), window);
+  cv::Mat spread;
+  cv::sqrt(cv::max(mean_ee - mean_e.mul(mean_e), 0.0), spread);
+  // The same texture test as board_verdicts: where it held, the board verdict came from the pattern.
+  const cv::Mat patterned = (spread > kTexturedSpread) & eroded(expected.on_page, window / 2);
+  const cv::Mat colour_only = ((verdicts == kBoard) & ~patterned) | (verdicts == kUndecided) | (verdicts == kDarker) |
+                              (verdicts == kTableColoured);
+  const int r = options.doubt_band_px;
+  cv::Mat near;
+  cv::dilate(mask, near, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+  doubt.setTo(255, colour_only & near & (mask == 0) & (rays.in_volume != 0));
+  return doubt;
+}
+
 }  // namespace ttool::mesh

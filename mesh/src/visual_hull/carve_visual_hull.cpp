@@ -24,6 +24,11 @@ void check_inputs(const std::vector<HullView>& views, const HullOptions& options
                               "a single-channel 8-bit mask of the camera's size.",
                               i, v.mask.cols, v.mask.rows, v.mask.type(), v.camera.width(), v.camera.height()));
     }
+    if (!v.doubt.empty() && (v.doubt.type() != CV_8UC1 || v.doubt.size() != v.mask.size())) {
+      throw Error(fmt::format("carve_visual_hull: the doubt map of view {} is {}x{} (OpenCV type {}) but its mask is "
+                              "{}x{}; give a single-channel 8-bit map of the mask's size, or none.",
+                              i, v.doubt.cols, v.doubt.rows, v.doubt.type(), v.mask.cols, v.mask.rows));
+    }
     if (!v.camera_from_world.matrix().allFinite() || !std::isfinite(v.confidence)) {
       throw Error(fmt::format("carve_visual_hull: view {} has a non-finite pose or confidence; drop it or fix its camera.", i));
     }
@@ -42,6 +47,11 @@ void check_inputs(const std::vector<HullView>& views, const HullOptions& options
     throw Error(fmt::format("HullOptions::voxel_mm = {} makes {:.0f} cells along the bounds; use a larger voxel or tighter "
                             "bounds (at most 65536 cells a side).",
                             options.voxel_mm, cells));
+  }
+  if (options.max_doubtful_disagreeing_views < -1) {
+    throw Error(fmt::format("HullOptions::max_doubtful_disagreeing_views = {} is invalid; give -1 (ignore the doubt maps) "
+                            "or a count >= 0.",
+                            options.max_doubtful_disagreeing_views));
   }
   if (options.max_disagreeing_views < -1) {
     throw Error(fmt::format("HullOptions::max_disagreeing_views = {} is invalid; give -1 (automatic) or a count >= 0.",
@@ -123,7 +133,7 @@ CarvedHull carve_visual_hull(const std::vector<HullView>& views, const HullOptio
     allowed = 0;
   }
   std::sort(stats.dropped_views.begin(), stats.dropped_views.end());
-  field.select(usable, allowed, seeing(usable.size()));
+  field.select(usable, allowed, seeing(usable.size()), options.max_doubtful_disagreeing_views);
   stats.views_used = static_cast<int>(usable.size());
   stats.disagreeing_views_allowed = allowed;
 

@@ -52,15 +52,19 @@ HullField::HullField(const std::vector<HullView>& views) {
   views_.reserve(views.size());
   for (const HullView& v : views) {
     View view{v.camera, v.camera_from_world.linear(), v.camera_from_world.translation(), signed_distance_image(v.mask),
-              2.0 / (v.camera.fx() + v.camera.fy())};
+              cv::Mat(), 2.0 / (v.camera.fx() + v.camera.fy())};
+    if (!v.doubt.empty() && cv::countNonZero(v.doubt) > 0) {
+      view.certain_distance_px = signed_distance_image((v.mask != 0) | (v.doubt != 0));
+    }
     views_.push_back(std::move(view));
   }
   for (int i = 0; i < view_count(); ++i) active_.push_back(i);
 }
 
-void HullField::select(std::vector<int> active_views, int max_disagreeing, int min_views_seeing) {
+void HullField::select(std::vector<int> active_views, int max_disagreeing, int min_views_seeing, int max_doubtful) {
   active_ = std::move(active_views);
   max_disagreeing_ = std::max(0, max_disagreeing);
+  max_doubtful_ = std::max(max_disagreeing_, max_doubtful);
   min_views_seeing_ = std::max({1, min_views_seeing, max_disagreeing_ + 1});
 }
 
@@ -69,6 +73,17 @@ double HullField::view_value(const View& view, const Eigen::Vector3d& x) const {
   const auto pixel = view.camera.project(p);
   if (!pixel || !view.camera.contains(*pixel)) return std::numeric_limits<double>::quiet_NaN();
   return sample_bilinear(view.signed_distance_px, pixel->x(), pixel->y()) * p.z() * view.mm_per_px_at_unit_depth;
+}
+
+double HullField::view_values(const View& view, const Eigen::Vector3d& x, double& certain) const {
+  const Eigen::Vector3d p = view.rotation * x + view.translation;
+  const auto pixel = view.camera.project(p);
+  if (!pixel || !view.camera.contains(*pixel)) return certain = std::numeric_limits<double>::quiet_NaN();
+  const double scale = p.z() * view.mm_per_px_at_unit_depth;
+  const double value = sample_bilinear(view.signed_distance_px, pixel->x(), pixel->y()) * scale;
+  certain = view.certain_distance_px.empty() ? value
+                                             : sample_bilinear(view.certain_distance_px, pixel->x(), pixel->y()) * scale;
+  return value;
 }
 
 void HullField::per_view(const Eigen::Vector3d& x, std::vector<double>& values) const {
@@ -87,22 +102,35 @@ double HullField::evaluate_excluding(const Eigen::Vector3d& x, int excluded, dou
   const double clip = bounds_.isEmpty() ? -kUnseen : box_signed_distance(bounds_, x);
   // Far outside the bounds nothing else matters (and the box is exact).
   if (clip > 0.0) return clip;
-  thread_local std::vector<double> seen;
+  // seen: every view's value; certain: the same outside the doubtful pixels (equal without doubt).
+  thread_local std::vector<double> seen, certain;
   seen.clear();
-  int excluding = 0;
+  certain.clear();
+  const bool doubtful = max_doubtful_ > max_disagreeing_;
+  int excluding = 0, excluding_at_all = 0;
   for (const int index : active_) {
     if (index == excluded) continue;
-    const double value = view_value(views_[static_cast<std::size_t>(index)], x);
+    double sure = 0.0;
+    const double value = doubtful ? view_values(views_[static_cast<std::size_t>(index)], x, sure)
+                                  : (sure = view_value(views_[static_cast<std::size_t>(index)], x));
     if (std::isnan(value)) continue;
     seen.push_back(value);
+    certain.push_back(sure);
     // The (m+1)-th largest is at least the smallest of m+1 values above the bound.
-    if (value > above && ++excluding > max_disagreeing_) return std::max(value, above + 1e-9);
+    if (sure > above && ++excluding > max_disagreeing_) return std::max(sure, above + 1e-9);
+    if (doubtful && value > above && ++excluding_at_all > max_doubtful_) return std::max(value, above + 1e-9);
   }
   const int needed = excluded >= 0 ? std::max(max_disagreeing_ + 1, min_views_seeing_ - 1) : min_views_seeing_;
   if (static_cast<int>(seen.size()) < needed) return kUnseen;
-  const auto rank = seen.begin() + max_disagreeing_;
-  std::nth_element(seen.begin(), rank, seen.end(), std::greater<double>());
-  return std::max(*rank, clip);
+  const auto rank = certain.begin() + max_disagreeing_;
+  std::nth_element(certain.begin(), rank, certain.end(), std::greater<double>());
+  double f = *rank;
+  if (doubtful && static_cast<int>(seen.size()) > max_doubtful_) {
+    const auto rank_all = seen.begin() + max_doubtful_;
+    std::nth_element(seen.begin(), rank_all, seen.end(), std::greater<double>());
+    f = std::max(f, *rank_all);
+  }
+  return std::max(f, clip);
 }
 
 Eigen::Vector3d HullField::gradient(const Eigen::Vector3d& x, double value, double step) const {

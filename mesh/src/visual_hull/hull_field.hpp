@@ -21,7 +21,9 @@ class HullField {
 
   int view_count() const { return static_cast<int>(views_.size()); }
   // The views the field combines, and how many of them may disagree (rank m).
-  void select(std::vector<int> active_views, int max_disagreeing, int min_views_seeing);
+  // `max_doubtful` (>= max_disagreeing, else ignored): how many views may exclude a point in
+  // all, counting those that exclude it only through their doubtful pixels.
+  void select(std::vector<int> active_views, int max_disagreeing, int min_views_seeing, int max_doubtful = -1);
   void clip_to(const Eigen::AlignedBox3d& bounds) { bounds_ = bounds; }
 
   double evaluate(const Eigen::Vector3d& x) const { return evaluate_excluding(x, -1); }
@@ -48,14 +50,18 @@ class HullField {
     Eigen::Matrix3d rotation;
     Eigen::Vector3d translation;
     cv::Mat signed_distance_px;  // CV_32F, positive outside, zero on the pixel edge of the mask
+    cv::Mat certain_distance_px;  // the same for the mask with its doubtful pixels; empty when it has none
     double mm_per_px_at_unit_depth = 0.0;
   };
   // NaN when the point does not project into the image.
   double view_value(const View& view, const Eigen::Vector3d& x) const;
+  // The mask's value and, in `certain`, the value outside its doubtful pixels (<= the first).
+  double view_values(const View& view, const Eigen::Vector3d& x, double& certain) const;
 
   std::vector<View> views_;
   std::vector<int> active_;
   int max_disagreeing_ = 0;
+  int max_doubtful_ = 0;
   int min_views_seeing_ = 1;
   Eigen::AlignedBox3d bounds_;
 };

@@ -81,6 +81,10 @@ struct SilhouetteOptions {
   // GrabCut, whose colour models give a dark flight edge to a dark table (3 px + a 1 px erosion,
   // until session 15, kept every flight edge of an auger from being definite: IoU 0.64).
   int table_margin_px = 2;
+  // Background pixels within this many pixels of the mask whose label rests on colour alone
+  // (unpatterned print the photo matches, or no verdict at all) are marked doubtful
+  // (Silhouette::doubt): a dark tool over black ink reads as ink. 0 marks none.
+  int doubt_band_px = 12;
   // Connected parts smaller than this fraction of the largest part are dropped as specks.
   double min_component_fraction = 0.02;
   // Below this share of the volume's projection seen on the page the board cannot vouch for the
@@ -92,6 +96,9 @@ struct Silhouette {
   cv::Mat mask;             // CV_8UC1, 255 = tool head (and whatever else stands in the volume, e.g. the stand), 0 = background
   double confidence = 0.0;  // 0..1 (docs/silhouettes.md): how much to trust this mask; low = likely wrong
   std::string note;         // one sentence when confidence is low: why
+  // CV_8UC1, 255 = a background pixel near the mask that only its colour puts there (docs/silhouettes.md,
+  // "Doubtful background"); the carving needs more views to agree before such pixels carve.
+  cv::Mat doubt;
 };
 
 // Segments what stands above the board, inside `volume`, in one photo. `bgr` is CV_8UC3 of the
@@ -179,6 +186,14 @@ cv::Mat board_verdicts(const cv::Mat& gray, const ExpectedBoard& expected, const
 // inside it pixels off the page are probably object.
 cv::Mat silhouette_seeds(const cv::Mat& verdicts, const PixelRays& rays, const SilhouetteOptions& options,
                          const cv::Mat& bound = cv::Mat());
+
+// The background pixels of `mask` within `options.doubt_band_px` of it that no pattern vouches for:
+// board verdicts from the residual alone where the print is unpatterned over the texture window
+// (a dark tool over black ink, a bright one over white paper), and the undecided, darker and
+// table-coloured pixels GrabCut gave to the background. Pixels whose rays miss the volume are never
+// doubtful. CV_8UC1, 255 = doubtful.
+cv::Mat doubtful_background(const cv::Mat& mask, const cv::Mat& verdicts, const ExpectedBoard& expected,
+                            const PixelRays& rays, const SilhouetteOptions& options);
 
 // Off the page the board is silent, but the table it lies on is a plane too: a pixel whose ray
 // meets z = 0 at a point that at least `table_min_agreeing_views` of the `table_views` nearest

@@ -19,6 +19,10 @@ struct HullView {
   Eigen::Isometry3d camera_from_world = Eigen::Isometry3d::Identity();
   cv::Mat mask;             // CV_8UC1, non-zero = inside the silhouette; same size as the camera
   double confidence = 1.0;  // from the silhouette stage, 0 … 1
+  // Optional CV_8UC1 of the mask's size, non-zero = background that only its colour puts there
+  // (Silhouette::doubt). A view outside its mask there counts towards
+  // HullOptions::max_doubtful_disagreeing_views only.
+  cv::Mat doubt;
 };
 
 struct HullOptions {
@@ -32,6 +36,10 @@ struct HullOptions {
   // whose mask disagrees with the consensus of the others (10 % of the views may disagree) are
   // dropped, then the remaining views carve exactly (no disagreement allowed).
   int max_disagreeing_views = -1;
+  // A point also stays when more views exclude it, as long as at most `max_disagreeing_views` of
+  // them exclude it outside their doubtful pixels (HullView::doubt) and at most this many exclude
+  // it at all. -1 = the same as max_disagreeing_views (the doubt maps are ignored).
+  int max_doubtful_disagreeing_views = -1;
   // Automatic mode: a view is dropped when the pixels its mask misses (holes and bites inside its
   // outline) that the other views see as solid exceed this share of its mask area.
   double max_mask_miss = 0.01;
