@@ -185,8 +185,19 @@ CanonicalFrame bit_frame(const TriangleMesh& mesh, const VolumeMoments& m, const
   const Eigen::Vector3d& z = axis.direction;
   const AxialRange range = axial_range(mesh, axis.point, z);
   const double radius = max_radius(mesh, axis.point, z);
-  // The point of a bit (twist drill: about 0.3 D long) holds its orientation feature.
-  const Eigen::Vector3d x = canonical_sign(tip_width_direction(mesh, axis.point, z, range.max, 0.6 * radius));
+  // The point of a bit (twist drill: about 0.3 D long) holds its orientation feature; a pressed
+  // paddle holds it over its whole length.
+  Eigen::Vector3d width = tip_width_direction(mesh, axis.point, z, range.max, 0.6 * radius);
+  bool from_plate = false;
+  if (o.flat_normal && o.flat_normal->allFinite()) {
+    const Eigen::Vector3d across = z.cross(*o.flat_normal);
+    constexpr double kMinSine = 0.5;  // the normal at least 30° off the axis
+    if (across.norm() > kMinSine * o.flat_normal->norm()) {
+      width = across.normalized();
+      from_plate = true;
+    }
+  }
+  const Eigen::Vector3d x = canonical_sign(width);
   const Eigen::Vector3d origin = axis.point + (range.min - o.hidden_length_mm) * z;
   CanonicalFrame frame;
   frame.canonical_from_input = frame_from(x, z, origin);
@@ -194,11 +205,11 @@ CanonicalFrame bit_frame(const TriangleMesh& mesh, const VolumeMoments& m, const
   frame.diameter_mm = 2.0 * radius;
   frame.convention = fmt::format(
       "z is {} towards the tip, the origin is on it {:.3f} mm below the lowest visible point (the given hidden shank "
-      "length), x follows the widest direction of the point, and the sign of x is arbitrary because bits are "
-      "symmetric under a half turn.",
+      "length), x follows {}, and the sign of x is arbitrary because bits are symmetric under a half turn.",
       axis.from_shank ? fmt::format("the line from the centre of the lowest {:.1f} mm of shank to the point", axis.shank_length_mm)
                       : std::string("the principal axis of inertia (no round shank was found)"),
-      o.hidden_length_mm);
+      o.hidden_length_mm,
+      from_plate ? "the width of the pressed flat part (across its normal)" : "the widest direction of the point");
   return frame;
 }
 

@@ -274,6 +274,7 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
   frame_options.shape = shape;
   frame_options.up = o.isolation.up;
   frame_options.hidden_length_mm = o.hidden_length_mm;
+  if (r.plate) frame_options.flat_normal = r.plate->normal;
   r.frame = mesh::canonical_frame(wrapped, frame_options);
   r.model = mesh::transformed_mesh(wrapped, r.frame.canonical_from_input);
   MeshQA qa = mesh::compute_mesh_qa(r.model);

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "test_data.hpp"
@@ -95,6 +96,35 @@ TEST(CanonicalFrame, SpadeBitPaddleLiesAlongX) {
     EXPECT_NEAR(r.frame.length_mm, 150.0, 0.05);
     EXPECT_LT(r.x_deg_mod_half_turn, 0.5);
   }
+}
+
+// A pressed paddle's normal fixes the roll: x follows the given plate, not the point. A normal
+// along the axis (no paddle to speak of) is ignored.
+TEST(CanonicalFrame, APressedPaddlesNormalFixesTheRoll) {
+  const auto model = catalogue_model("spade_drill_bit_25_150");
+  const Eigen::Isometry3d input_from_canonical = random_motion(6);
+  const ttool::TriangleMesh moved = transformed_mesh(model, input_from_canonical);
+  const auto x_error_deg = [&](const std::optional<Eigen::Vector3d>& normal_in_canonical, double expected_roll_deg) {
+    CanonicalFrameOptions options;
+    options.up = input_from_canonical.linear() * Eigen::Vector3d::UnitZ();
+    if (normal_in_canonical) options.flat_normal = input_from_canonical.linear() * *normal_in_canonical;
+    const CanonicalFrame frame = canonical_frame(moved, options);
+    const Eigen::Isometry3d error = frame.canonical_from_input * input_from_canonical;
+    // The recovered x in the generator's frame.
+    const Eigen::Vector3d x = error.linear().transpose() * Eigen::Vector3d::UnitX();
+    const double roll = expected_roll_deg * M_PI / 180.0;
+    const Eigen::Vector3d want(std::cos(roll), std::sin(roll), 0.0);
+    return std::min(degrees_between(x, want), degrees_between(-x, want));
+  };
+  // The paddle's plane is the generator's x-z plane, so its normal is y.
+  EXPECT_LT(x_error_deg(Eigen::Vector3d::UnitY(), 0.0), 0.01);
+  // A plate turned 7° about the axis (as a scan's may be): x turns with it.
+  const Eigen::Vector3d turned = Eigen::AngleAxisd(7.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitY();
+  EXPECT_LT(x_error_deg(turned, 7.0), 0.01);
+  EXPECT_GT(x_error_deg(turned, 0.0), 6.9) << "the plate, not the point, must set x";
+  // Within 30° of the axis the normal says nothing about the roll: the point decides, as before.
+  const Eigen::Vector3d along = Eigen::AngleAxisd(20.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ();
+  EXPECT_LT(x_error_deg(along, 0.0), 0.5);
 }
 
 TEST(CanonicalFrame, SelfFeedingBitAxisAndOrigin) {

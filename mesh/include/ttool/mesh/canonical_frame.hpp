@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Geometry>
+#include <optional>
 #include <string>
 
 #include "ttool/core/triangle_mesh.hpp"
@@ -23,6 +24,11 @@ struct CanonicalFrameOptions {
   // Shank length hidden in the stand or chuck (bits, bars; user-supplied, mm): the origin goes
   // this far beyond the lowest visible point along the axis. Ignored for discs.
   double hidden_length_mm = 0.0;
+  // Bits with a flat part pressed to a plate (a spade bit's paddle, --plate-thickness): the
+  // plate's normal in the input frame. x is then the plate's width direction (normal × z), which
+  // the whole paddle fixes, rather than the widest direction of the point, which a short carved
+  // tip fixes poorly. Ignored for discs and bars, and when it lies within 30° of the axis.
+  std::optional<Eigen::Vector3d> flat_normal;
 };
 
 struct CanonicalFrame {
