@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -212,7 +213,12 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
     r.silhouettes = user_masks(photos, *o.masks);
   } else {
     spdlog::info("segmenting the tool head in {} photos", photos.views.size());
-    r.silhouettes = mesh::segment_silhouettes(photos.views, appearance, volume, o.silhouettes);
+    mesh::SilhouetteOptions silhouette_options = o.silhouettes;
+    // Doubt maps cost a pass per photo and an image per view in the carving: only when used.
+    if (!(o.hull.max_doubtful_disagreeing_views > std::max(0, o.hull.max_disagreeing_views))) {
+      silhouette_options.doubt_band_px = 0;
+    }
+    r.silhouettes = mesh::segment_silhouettes(photos.views, appearance, volume, silhouette_options);
   }
   mesh::write_silhouettes(o.workdir / "masks", photos.names, r.silhouettes);
   const double silhouette_seconds = seconds_since(step);

@@ -48,12 +48,12 @@ double box_signed_distance(const Eigen::AlignedBox3d& box, const Eigen::Vector3d
   return outside.cwiseMax(0.0).norm();
 }
 
-HullField::HullField(const std::vector<HullView>& views) {
+HullField::HullField(const std::vector<HullView>& views, bool with_doubt) {
   views_.reserve(views.size());
   for (const HullView& v : views) {
     View view{v.camera, v.camera_from_world.linear(), v.camera_from_world.translation(), signed_distance_image(v.mask),
               cv::Mat(), 2.0 / (v.camera.fx() + v.camera.fy())};
-    if (!v.doubt.empty() && cv::countNonZero(v.doubt) > 0) {
+    if (with_doubt && !v.doubt.empty() && cv::countNonZero(v.doubt) > 0) {
       view.certain_distance_px = signed_distance_image((v.mask != 0) | (v.doubt != 0));
     }
     views_.push_back(std::move(view));

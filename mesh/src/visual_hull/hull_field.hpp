@@ -17,7 +17,9 @@ constexpr double kUnseen = 1.0e6;
 
 class HullField {
  public:
-  explicit HullField(const std::vector<HullView>& views);
+  // `with_doubt`: also keep each view's field outside its doubtful pixels (HullView::doubt), an
+  // image per view that is only worth its memory when select() is given a larger max_doubtful.
+  explicit HullField(const std::vector<HullView>& views, bool with_doubt = false);
 
   int view_count() const { return static_cast<int>(views_.size()); }
   // The views the field combines, and how many of them may disagree (rank m).
