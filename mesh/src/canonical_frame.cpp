@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "bit/bit_axis.hpp"
@@ -127,6 +128,48 @@ Eigen::Vector3d tip_width_direction(const TriangleMesh& mesh, const Eigen::Vecto
   return (std::cos(angle) * u + std::sin(angle) * w).normalized();
 }
 
+// The width direction at the tip from the whole fluted or flat head: going down from the tip in
+// 2 mm slabs while the section stays elongated (a two-flute body, a paddle; a round shank ends
+// it), the section's direction turns linearly with the height (a helix, or not at all), so a line
+// through the unwrapped angles, extrapolated to the tip, is steadier than the two slabs of the
+// point alone, which a carved point blunts. Empty with fewer than `kMinSlabs` such slabs.
+std::optional<double> head_angle_at_tip(const TriangleMesh& mesh, const Eigen::Vector3d& centre, const Eigen::Vector3d& axis,
+                                        const Eigen::Vector3d& u, const Eigen::Vector3d& w, double tip, double bottom) {
+  constexpr double kSlabMm = 2.0;
+  constexpr double kElongated = 1.5;
+  constexpr int kMinSlabs = 8;
+  std::vector<double> ts, angles;
+  for (double hi = tip; hi - kSlabMm >= bottom; hi -= kSlabMm) {
+    const SlabSection slab = slab_section(mesh, centre, axis, u, w, hi - kSlabMm, hi);
+    if (!(slab.area > 0.0) || anisotropy(slab.spread) <= kElongated) {
+      if (static_cast<int>(ts.size()) >= kMinSlabs) break;  // the head has ended
+      ts.clear();  // the point's last slabs may be too small to be elongated: start again below
+      angles.clear();
+      continue;
+    }
+    double a = major_angle(slab.spread);
+    if (!angles.empty()) a = angles.back() + std::remainder(a - angles.back(), M_PI);  // modulo a half turn
+    ts.push_back(slab.mean_t);
+    angles.push_back(a);
+  }
+  const std::size_t n = ts.size();
+  if (static_cast<int>(n) < kMinSlabs) return std::nullopt;
+  double mt = 0.0, ma = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mt += ts[i];
+    ma += angles[i];
+  }
+  mt /= static_cast<double>(n);
+  ma /= static_cast<double>(n);
+  double stt = 0.0, sta = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    stt += (ts[i] - mt) * (ts[i] - mt);
+    sta += (ts[i] - mt) * (angles[i] - ma);
+  }
+  const double turn_per_mm = stt > 0.0 ? sta / stt : 0.0;
+  return ma + turn_per_mm * (tip - mt);
+}
+
 // Makes the sign of an in-plane direction deterministic when the tool is symmetric under a half
 // turn: the component of largest magnitude is positive.
 Eigen::Vector3d canonical_sign(const Eigen::Vector3d& d) {
@@ -185,9 +228,17 @@ CanonicalFrame bit_frame(const TriangleMesh& mesh, const VolumeMoments& m, const
   const Eigen::Vector3d& z = axis.direction;
   const AxialRange range = axial_range(mesh, axis.point, z);
   const double radius = max_radius(mesh, axis.point, z);
-  // The point of a bit (twist drill: about 0.3 D long) holds its orientation feature; a pressed
-  // paddle holds it over its whole length.
-  Eigen::Vector3d width = tip_width_direction(mesh, axis.point, z, range.max, 0.6 * radius);
+  // The head of a bit (flutes, a paddle) holds its orientation feature, turning with the helix up
+  // to the point; a short, round-sectioned head leaves only the point itself; a pressed paddle's
+  // normal fixes it best.
+  Eigen::Vector3d width;
+  const auto [u, w] = perpendicular_plane(z);
+  const std::optional<double> head_angle = head_angle_at_tip(mesh, axis.point, z, u, w, range.max, range.min);
+  if (head_angle) {
+    width = (std::cos(*head_angle) * u + std::sin(*head_angle) * w).normalized();
+  } else {
+    width = tip_width_direction(mesh, axis.point, z, range.max, 0.6 * radius);
+  }
   bool from_plate = false;
   if (o.flat_normal && o.flat_normal->allFinite()) {
     const Eigen::Vector3d across = z.cross(*o.flat_normal);
@@ -209,7 +260,9 @@ CanonicalFrame bit_frame(const TriangleMesh& mesh, const VolumeMoments& m, const
       axis.from_shank ? fmt::format("the line from the centre of the lowest {:.1f} mm of shank to the point", axis.shank_length_mm)
                       : std::string("the principal axis of inertia (no round shank was found)"),
       o.hidden_length_mm,
-      from_plate ? "the width of the pressed flat part (across its normal)" : "the widest direction of the point");
+      from_plate   ? "the width of the pressed flat part (across its normal)"
+      : head_angle ? "the widest direction of the head's sections, followed along their turn up to the tip"
+                   : "the widest direction of the point");
   return frame;
 }
 

@@ -79,9 +79,9 @@ TEST(CanonicalFrame, TwistDrillBitAxisOriginAndSizeFromAnyPose) {
     EXPECT_LT(r.origin_mm, 0.05);
     EXPECT_NEAR(r.frame.length_mm, 165.0, 0.05);
     EXPECT_NEAR(r.frame.diameter_mm, 32.0, 0.05);
-    // x is the point's principal direction, not yet the lips: the helix turns the point's
-    // section (docs/wrap.md); the sign of the figure is what is pinned here.
-    EXPECT_NEAR(r.x_deg_mod_half_turn, 16.7, 0.5);
+    // x follows the fluted body's sections along their helix to the tip (docs/wrap.md); the
+    // point's own two slabs alone left it 16.7° off.
+    EXPECT_LT(r.x_deg_mod_half_turn, 0.5);
   }
 }
 
@@ -125,6 +125,27 @@ TEST(CanonicalFrame, APressedPaddlesNormalFixesTheRoll) {
   // Within 30° of the axis the normal says nothing about the roll: the point decides, as before.
   const Eigen::Vector3d along = Eigen::AngleAxisd(20.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ();
   EXPECT_LT(x_error_deg(along, 0.0), 0.5);
+}
+
+// The head's sections followed along their helix to the tip. The point's two slabs alone gave
+// 19.0° (brad point) and 55° (auger); the single-flight auger's asymmetric head also tilts its
+// axis by 0.11° and moves the origin 0.46 mm.
+TEST(CanonicalFrame, BradPointAndAugerBitsXFollowsTheirHeads) {
+  struct Case {
+    std::string id;
+    double axis_deg, origin_mm, x_deg;
+  };
+  for (const Case& c : {Case{"brad_point_drill_bit_20_150", 0.01, 0.01, 3.5}, Case{"auger_drill_bit_20_235", 0.15, 0.5, 17.0}}) {
+    const auto model = catalogue_model(c.id);
+    for (std::uint64_t seed : {9, 10}) {
+      const Recovered r = recover(model, ToolShape::bit, seed);
+      print(c.id, r);
+      EXPECT_LT(r.axis_deg, c.axis_deg) << c.id;
+      EXPECT_TRUE(r.axis_sign_right) << c.id;
+      EXPECT_LT(r.origin_mm, c.origin_mm) << c.id;
+      EXPECT_LT(r.x_deg_mod_half_turn, c.x_deg) << c.id;
+    }
+  }
 }
 
 TEST(CanonicalFrame, SelfFeedingBitAxisAndOrigin) {
