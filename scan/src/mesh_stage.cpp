@@ -215,9 +215,7 @@ MeshStageResult run_mesh_stage(const MeshStageOptions& o) {
     spdlog::info("segmenting the tool head in {} photos", photos.views.size());
     mesh::SilhouetteOptions silhouette_options = o.silhouettes;
     // Doubt maps cost a pass per photo and an image per view in the carving: only when used.
-    if (!(o.hull.max_doubtful_disagreeing_views > std::max(0, o.hull.max_disagreeing_views))) {
-      silhouette_options.doubt_band_px = 0;
-    }
+    if (!mesh::counts_doubt(o.hull)) silhouette_options.doubt_band_px = 0;
     r.silhouettes = mesh::segment_silhouettes(photos.views, appearance, volume, silhouette_options);
   }
   mesh::write_silhouettes(o.workdir / "masks", photos.names, r.silhouettes);

@@ -31,6 +31,26 @@ cv::Mat eroded(const cv::Mat& mask, int radius) {
   return out;
 }
 
+// The texture test: the print varies inside the window (its luminance spread exceeds
+// kTexturedSpread) and the window lies wholly on the page, since windows that reach off it mix
+// paper with the table. `mean_e` and `mean_ee` are the window means of the print and its square.
+// CV_8UC1, 255 = patterned.
+cv::Mat patterned_print(const ExpectedBoard& expected, int window, const cv::Mat& mean_e, const cv::Mat& mean_ee) {
+  const cv::Mat page_core = eroded(expected.on_page, window / 2);
+  cv::Mat patterned = cv::Mat::zeros(expected.on_page.size(), CV_8UC1);
+  for (int v = 0; v < patterned.rows; ++v) {
+    const auto* core = page_core.ptr<std::uint8_t>(v);
+    const auto* me = mean_e.ptr<float>(v);
+    const auto* mee = mean_ee.ptr<float>(v);
+    auto* out = patterned.ptr<std::uint8_t>(v);
+    for (int u = 0; u < patterned.cols; ++u) {
+      const double var_e = std::max(0.0, static_cast<double>(mee[u]) - me[u] * me[u]);
+      if (core[u] && std::sqrt(var_e) > kTexturedSpread) out[u] = 255;
+    }
+  }
+  return patterned;
+}
+
 }  // namespace
 
 cv::Mat board_verdicts(const cv::Mat& gray, const ExpectedBoard& expected, const PhotometricFit& fit,
@@ -44,13 +64,12 @@ cv::Mat board_verdicts(const cv::Mat& gray, const ExpectedBoard& expected, const
   const cv::Mat mean_ee = box_mean(e.mul(e), window);
   const cv::Mat mean_oo = box_mean(observed.mul(observed), window);
   const cv::Mat mean_eo = box_mean(e.mul(observed), window);
-  // Windows that reach off the page mix paper with the table: no texture verdict there.
-  const cv::Mat page_core = eroded(expected.on_page, window / 2);
+  const cv::Mat patterned = patterned_print(expected, window, mean_e, mean_ee);
 
   cv::Mat verdicts(gray.size(), CV_8UC1, cv::Scalar(kOffPage));
   for (int v = 0; v < gray.rows; ++v) {
     const auto* page = expected.on_page.ptr<std::uint8_t>(v);
-    const auto* core = page_core.ptr<std::uint8_t>(v);
+    const auto* textured = patterned.ptr<std::uint8_t>(v);
     const auto* g = gray.ptr<std::uint8_t>(v);
     const auto* predicted = fit.predicted.ptr<float>(v);
     const auto* contrast = fit.contrast.ptr<float>(v);
@@ -66,7 +85,7 @@ cv::Mat board_verdicts(const cv::Mat& gray, const ExpectedBoard& expected, const
       const double var_e = std::max(0.0, static_cast<double>(mee[u]) - me[u] * me[u]);
       const double var_o = std::max(0.0, static_cast<double>(moo[u]) - mo[u] * mo[u]);
       std::uint8_t verdict = kUndecided;
-      if (core[u] && std::sqrt(var_e) > kTexturedSpread) {
+      if (textured[u]) {
         const double correlation = (meo[u] - me[u] * mo[u]) / std::sqrt(var_e * var_o + 1e-12);
         if (correlation >= options.board_correlation) {
           verdict = kBoard;
@@ -122,12 +141,8 @@ cv::Mat doubtful_background(const cv::Mat& mask, const cv::Mat& verdicts, const 
   if (options.doubt_band_px <= 0 || cv::countNonZero(mask) == 0) return doubt;
   const int window = std::max(3, options.texture_window_px | 1);
   const cv::Mat& e = expected.luminance;
-  const cv::Mat mean_e = box_mean(e, window);
-  const cv::Mat mean_ee = box_mean(e.mul(e), window);
-  cv::Mat spread;
-  cv::sqrt(cv::max(mean_ee - mean_e.mul(mean_e), 0.0), spread);
-  // The same texture test as board_verdicts: where it held, the board verdict came from the pattern.
-  const cv::Mat patterned = (spread > kTexturedSpread) & eroded(expected.on_page, window / 2);
+  // board_verdicts' own texture test: where it held, a board verdict came from the pattern.
+  const cv::Mat patterned = patterned_print(expected, window, box_mean(e, window), box_mean(e.mul(e), window));
   const cv::Mat colour_only = ((verdicts == kBoard) & ~patterned) | (verdicts == kUndecided) | (verdicts == kDarker) |
                               (verdicts == kTableColoured);
   const int r = options.doubt_band_px;

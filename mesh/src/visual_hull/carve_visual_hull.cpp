@@ -109,8 +109,7 @@ CarvedHull carve_visual_hull(const std::vector<HullView>& views, const HullOptio
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   };
   const GridFrame frame = grid_frame(options);
-  // The rank m is 0 after the automatic screening, so a max_doubtful above 0 counts there too.
-  HullField field(views, options.max_doubtful_disagreeing_views > std::max(0, options.max_disagreeing_views));
+  HullField field(views, counts_doubt(options));
   field.clip_to(options.bounds_mm);
   const auto seeing = [&](std::size_t used) {
     return options.min_views_seeing >= 0 ? options.min_views_seeing : std::max(2, static_cast<int>((used + 1) / 2));

@@ -68,21 +68,20 @@ void HullField::select(std::vector<int> active_views, int max_disagreeing, int m
   min_views_seeing_ = std::max({1, min_views_seeing, max_disagreeing_ + 1});
 }
 
-double HullField::view_value(const View& view, const Eigen::Vector3d& x) const {
+double HullField::view_value(const View& view, const Eigen::Vector3d& x, double* certain) const {
   const Eigen::Vector3d p = view.rotation * x + view.translation;
   const auto pixel = view.camera.project(p);
-  if (!pixel || !view.camera.contains(*pixel)) return std::numeric_limits<double>::quiet_NaN();
-  return sample_bilinear(view.signed_distance_px, pixel->x(), pixel->y()) * p.z() * view.mm_per_px_at_unit_depth;
-}
-
-double HullField::view_values(const View& view, const Eigen::Vector3d& x, double& certain) const {
-  const Eigen::Vector3d p = view.rotation * x + view.translation;
-  const auto pixel = view.camera.project(p);
-  if (!pixel || !view.camera.contains(*pixel)) return certain = std::numeric_limits<double>::quiet_NaN();
+  if (!pixel || !view.camera.contains(*pixel)) {
+    if (certain) *certain = std::numeric_limits<double>::quiet_NaN();
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   const double scale = p.z() * view.mm_per_px_at_unit_depth;
   const double value = sample_bilinear(view.signed_distance_px, pixel->x(), pixel->y()) * scale;
-  certain = view.certain_distance_px.empty() ? value
-                                             : sample_bilinear(view.certain_distance_px, pixel->x(), pixel->y()) * scale;
+  if (certain) {
+    *certain = view.certain_distance_px.empty()
+                   ? value
+                   : sample_bilinear(view.certain_distance_px, pixel->x(), pixel->y()) * scale;
+  }
   return value;
 }
 
@@ -111,9 +110,9 @@ double HullField::evaluate_excluding(const Eigen::Vector3d& x, int excluded, dou
   for (const int index : active_) {
     if (index == excluded) continue;
     double sure = 0.0;
-    const double value = doubtful ? view_values(views_[static_cast<std::size_t>(index)], x, sure)
-                                  : (sure = view_value(views_[static_cast<std::size_t>(index)], x));
+    const double value = view_value(views_[static_cast<std::size_t>(index)], x, doubtful ? &sure : nullptr);
     if (std::isnan(value)) continue;
+    if (!doubtful) sure = value;
     seen.push_back(value);
     certain.push_back(sure);
     // The (m+1)-th largest is at least the smallest of m+1 values above the bound.

@@ -55,10 +55,9 @@ class HullField {
     cv::Mat certain_distance_px;  // the same for the mask with its doubtful pixels; empty when it has none
     double mm_per_px_at_unit_depth = 0.0;
   };
-  // NaN when the point does not project into the image.
-  double view_value(const View& view, const Eigen::Vector3d& x) const;
-  // The mask's value and, in `certain`, the value outside its doubtful pixels (<= the first).
-  double view_values(const View& view, const Eigen::Vector3d& x, double& certain) const;
+  // NaN when the point does not project into the image. With `certain`, also the value outside
+  // the view's doubtful pixels there (at most the first; the same when it has none).
+  double view_value(const View& view, const Eigen::Vector3d& x, double* certain = nullptr) const;
 
   std::vector<View> views_;
   std::vector<int> active_;

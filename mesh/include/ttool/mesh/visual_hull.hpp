@@ -5,6 +5,7 @@
 // at sub-voxel zero crossings. Method and figures: docs/carving.md.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <opencv2/core/mat.hpp>
@@ -48,6 +49,12 @@ struct HullOptions {
   // -1 = half the views used.
   int min_views_seeing = -1;
 };
+
+// Whether `options` count doubtful exclusions apart (max_doubtful_disagreeing_views above the rank
+// that carves, which is 0 after the automatic screening): only then are doubt maps worth making.
+inline bool counts_doubt(const HullOptions& options) {
+  return options.max_doubtful_disagreeing_views > std::max(0, options.max_disagreeing_views);
+}
 
 // Cells of a regular grid over the carved region, x fastest, then y, then z.
 struct OccupancyGrid {
