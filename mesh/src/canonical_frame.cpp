@@ -13,6 +13,7 @@
 
 #include "bit/bit_axis.hpp"
 #include "disc/tooth_circle.hpp"
+#include "disc/tooth_phase.hpp"
 #include "perpendicular_plane.hpp"
 #include "slab_section.hpp"
 #include "ttool/core/error.hpp"
@@ -276,9 +277,12 @@ CanonicalFrame disc_frame(const TriangleMesh& mesh, const VolumeMoments& m, cons
   const double radius = max_radius(mesh, centre, z);
   const double handedness = tooth_handedness(mesh, centre, z, radius);
   if (handedness < 0.0) z = -z;
-  Eigen::Vector3d x = o.up - o.up.dot(z) * z;
-  if (x.norm() < 1e-6) x = perpendicular_plane(z).u;
-  x.normalize();
+  Eigen::Vector3d up = o.up - o.up.dot(z) * z;
+  if (up.norm() < 1e-6) up = perpendicular_plane(z).u;
+  up.normalize();
+  const std::optional<ToothPhase> phase = tooth_phase(mesh, centre, z, up, 0.0);
+  const Eigen::Vector3d x =
+      phase ? Eigen::Vector3d(std::cos(phase->angle_rad) * up + std::sin(phase->angle_rad) * z.cross(up)) : up;
   const AxialRange range = axial_range(mesh, centre, z);
   CanonicalFrame frame;
   frame.canonical_from_input = frame_from(x, z, centre);
@@ -286,9 +290,12 @@ CanonicalFrame disc_frame(const TriangleMesh& mesh, const VolumeMoments& m, cons
   frame.diameter_mm = 2.0 * radius;
   frame.convention = fmt::format(
       "z is the arbor axis (least spread), signed so the teeth point counter-clockwise seen from +z{}, the origin is "
-      "the centre of the circle through the tooth tips on the mid-plane, and x is the up direction in the blade "
-      "plane because the teeth cannot be told apart.",
-      handedness == 0.0 ? " (no tooth asymmetry found, so that sign is arbitrary)" : "");
+      "the centre of the circle through the tooth tips on the mid-plane, and x {}.",
+      handedness == 0.0 ? " (no tooth asymmetry found, so that sign is arbitrary)" : "",
+      phase ? fmt::format("points at the cutting corner of the tooth nearest the up direction ({} teeth found, {:.1f}° "
+                          "from up; the teeth cannot be told apart)",
+                          phase->teeth, phase->angle_rad * 180.0 / M_PI)
+            : std::string("is the up direction in the blade plane (no periodic teeth found on the outline)"));
   return frame;
 }
 

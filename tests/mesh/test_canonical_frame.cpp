@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 #include <random>
+#include <utility>
 
 #include "test_data.hpp"
 #include "test_mesh_qa_shapes.hpp"
@@ -45,13 +46,14 @@ struct Recovered {
   CanonicalFrame frame;
 };
 
-// Moves the model by a random motion, recovers the frame, and compares it with the motion.
-Recovered recover(const ttool::TriangleMesh& model, ToolShape shape, std::uint64_t seed) {
+// Moves the model by a random motion, recovers the frame, and compares it with the motion. A
+// blade stands on its edge, up `up_off_x_deg` from its +x in its plane; bits stand tip up.
+Recovered recover(const ttool::TriangleMesh& model, ToolShape shape, std::uint64_t seed, double up_off_x_deg = 0.0) {
   const Eigen::Isometry3d input_from_canonical = random_motion(seed);
   CanonicalFrameOptions options;
   options.shape = shape;
-  // Bits stand tip up; a blade stands on its edge, up along its +x.
-  options.up = input_from_canonical.linear() * (shape == ToolShape::disc ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d blade_up = Eigen::AngleAxisd(up_off_x_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitX();
+  options.up = input_from_canonical.linear() * (shape == ToolShape::disc ? blade_up : Eigen::Vector3d::UnitZ());
   const CanonicalFrame frame = canonical_frame(transformed_mesh(model, input_from_canonical), options);
   const Eigen::Isometry3d error = frame.canonical_from_input * input_from_canonical;  // identity when exact
   Recovered r;
@@ -183,14 +185,17 @@ TEST(CanonicalFrame, ScannedSelfFeedingBitWithAHullBulgeKeepsItsAxis) {
 }
 
 TEST(CanonicalFrame, CircularSawBladeArborAxisCentreAndToothDirection) {
-  const auto model = catalogue_model("circular_saw_blade_makita_190");
-  for (std::uint64_t seed : {7, 8}) {
-    const Recovered r = recover(model, ToolShape::disc, seed);
+  const auto model = catalogue_model("circular_saw_blade_makita_190");  // 24 teeth: a 15° pitch
+  // Up 5° and 6.5° from tooth 0 either way: x must still land on tooth 0, as the catalogue has it,
+  // where up itself would leave the teeth up to half a pitch out of step.
+  const std::pair<std::uint64_t, double> cases[] = {{7, 0.0}, {8, 5.0}, {9, -6.5}};
+  for (const auto& [seed, up_off_deg] : cases) {
+    const Recovered r = recover(model, ToolShape::disc, seed, up_off_deg);
     print("circular_saw_blade_makita_190", r);
     EXPECT_LT(r.axis_deg, 0.1);  // signed: the teeth point counter-clockwise about +z
     EXPECT_LT(r.origin_mm, 0.05);
     EXPECT_NEAR(r.frame.diameter_mm, 190.0, 0.05);
-    EXPECT_LT(r.x_deg_mod_half_turn, 1e-6);  // x is the given up direction
+    EXPECT_LT(r.x_deg_mod_half_turn, 0.1) << "x on tooth 0's cutting corner, up " << up_off_deg << "° off it";
   }
 }
 
@@ -227,7 +232,8 @@ TEST(CanonicalFrame, ScannedBladeWithTheStandsChordCutOffKeepsItsCentre) {
     const Eigen::Isometry3d input_from_blade = random_motion(seed);
     CanonicalFrameOptions options;
     options.shape = ToolShape::disc;
-    options.up = input_from_blade.linear() * Eigen::Vector3d::UnitY();
+    // Up 4° off +y, as a blade stands a little turned in its slot.
+    options.up = input_from_blade.linear() * (Eigen::AngleAxisd(4.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitY());
     const CanonicalFrame frame = canonical_frame(transformed_mesh(blade, input_from_blade), options);
     const Eigen::Vector3d centre = frame.canonical_from_input * input_from_blade.translation();
     std::printf("[ figures  ] cut blade, seed %d: centre off by %.3f mm, diameter %.3f mm, thickness %.3f mm\n",
@@ -235,7 +241,26 @@ TEST(CanonicalFrame, ScannedBladeWithTheStandsChordCutOffKeepsItsCentre) {
     EXPECT_LT(centre.norm(), 0.3) << "the centre of the tooth circle, not of the cut disc's area";
     EXPECT_NEAR(frame.diameter_mm, 190.0, 0.3);
     EXPECT_NEAR(frame.length_mm, 1.4, 0.01);
+    // The tip nearest up is at 90°, six whole pitches from the one at +x; the cut hides four teeth.
+    const Eigen::Vector3d x_in_blade = (frame.canonical_from_input * input_from_blade).linear().transpose() * Eigen::Vector3d::UnitX();
+    const double tip_deg = std::atan2(x_in_blade.y(), x_in_blade.x()) * 180.0 / M_PI;
+    std::printf("[ figures  ] cut blade, seed %d: x at %.3f deg (a tip at 90)\n", static_cast<int>(seed), tip_deg);
+    EXPECT_NEAR(tip_deg, 90.0, 0.2) << "x on the tip nearest up";
   }
+}
+
+TEST(CanonicalFrame, APlainDiscHasNoTeethToTurnTo) {
+  // No teeth, the stand's chord cut off: nothing periodic on the rim, so x stays the up direction.
+  const ttool::TriangleMesh disc = cut_toothed_disc(95.0, 24, 0.0, 25.0, 1.4);
+  const Eigen::Isometry3d input_from_disc = random_motion(5);
+  CanonicalFrameOptions options;
+  options.shape = ToolShape::disc;
+  const Eigen::Vector3d up_in_disc = Eigen::AngleAxisd(4.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitY();
+  options.up = input_from_disc.linear() * up_in_disc;
+  const CanonicalFrame frame = canonical_frame(transformed_mesh(disc, input_from_disc), options);
+  const Eigen::Vector3d x_in_disc = (frame.canonical_from_input * input_from_disc).linear().transpose() * Eigen::Vector3d::UnitX();
+  EXPECT_LT(degrees_between(x_in_disc, up_in_disc), 1e-6);
+  EXPECT_NE(frame.convention.find("no periodic teeth"), std::string::npos) << frame.convention;
 }
 
 TEST(CanonicalFrame, HiddenShankMovesTheOriginDownTheAxis) {
