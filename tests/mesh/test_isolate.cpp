@@ -202,3 +202,26 @@ TEST(Isolate, AGivenStandHeightKeepsTheToolOverALargerLowCrate) {
   EXPECT_GT(top, 109.0);
   EXPECT_GE(tool.components_dropped, 1u);
 }
+
+TEST(Isolate, AGivenStandHeightKeepsTheToolUnderALooseSpeckThatReachesHigher) {
+  // A tooth tip the carving cut loose floats above the tool: it reaches higher, but stands on nothing.
+  const StandScene& scene = stand_scene();
+  const tt::ConvexSolid speck = tt::box_solid(Eigen::Vector3d(14, -2, -121), Eigen::Vector3d(18, 2, -117));
+  const tmesh::CarvedHull hull = scene.carve({scene.bit, scene.stand, speck});
+  tmesh::IsolationOptions given;
+  given.stand_height_mm = kStandTop;
+  const tmesh::IsolatedTool tool = tmesh::isolate_tool_head(hull, given);
+  double top = 0.0;
+  std::size_t on_bit = 0;
+  for (const auto& p : tool.points) {
+    top = std::max(top, height(p));
+    if (radial(p) < kRadius + 1.0 && height(p) > kStandTop + 5.0) ++on_bit;
+  }
+  std::printf("[ isolate  ] loose speck above the bit: %zu points kept, %zu on the bit, kept top %.2f mm (bit top 110, speck 121)\n",
+              tool.points.size(), on_bit, top);
+  // The visual hull of exact silhouettes overshoots the bit's top by about 2 mm (see above); the
+  // speck's bottom is at 117.
+  EXPECT_GT(on_bit, 1000u);
+  EXPECT_GT(top, 109.0);
+  EXPECT_LT(top, 115.0);
+}

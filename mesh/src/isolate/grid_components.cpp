@@ -47,16 +47,25 @@ std::uint32_t largest_component(const Components& parts) {
   return best;
 }
 
-std::uint32_t highest_component(const OccupancyGrid& grid, const Components& parts, const Eigen::Vector3d& up) {
-  std::vector<double> top(parts.size.size(), -std::numeric_limits<double>::infinity());
+std::uint32_t highest_standing_component(const OccupancyGrid& grid, const Components& parts, const Eigen::Vector3d& up,
+                                        double standing_below) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> top(parts.size.size(), -inf), bottom(parts.size.size(), inf);
   for (int k = 0; k < grid.size.z(); ++k)
     for (int j = 0; j < grid.size.y(); ++j)
       for (int i = 0; i < grid.size.x(); ++i) {
         const std::uint32_t label = parts.label[grid.index(i, j, k)];
-        if (label != 0) top[label] = std::max(top[label], grid.centre(i, j, k).dot(up));
+        if (label == 0) continue;
+        const double height = grid.centre(i, j, k).dot(up);
+        top[label] = std::max(top[label], height);
+        bottom[label] = std::min(bottom[label], height);
       }
+  // A tooth tip or a speck the carving left loose floats; the tool and its stand stand on the board.
+  bool any_standing = false;
+  for (std::uint32_t l = 1; l < parts.size.size(); ++l) any_standing |= bottom[l] < standing_below;
   std::uint32_t best = 0;
   for (std::uint32_t l = 1; l < parts.size.size(); ++l) {
+    if (any_standing && !(bottom[l] < standing_below)) continue;
     if (best == 0 || top[l] > top[best] || (top[l] == top[best] && parts.size[l] > parts.size[best])) best = l;
   }
   return best;

@@ -16,8 +16,10 @@ struct Components {
 Components connected_components(const OccupancyGrid& grid);
 // The label of the largest part (the first in cell order on ties), 0 when the grid is empty.
 std::uint32_t largest_component(const Components& parts);
-// The part that reaches highest along `up` (the larger on ties), 0 when the grid is empty.
-std::uint32_t highest_component(const OccupancyGrid& grid, const Components& parts, const Eigen::Vector3d& up);
+// Of the parts that reach below the height `standing_below` along `up` (all parts when none does),
+// the one that reaches highest (the larger on ties); 0 when the grid is empty.
+std::uint32_t highest_standing_component(const OccupancyGrid& grid, const Components& parts, const Eigen::Vector3d& up,
+                                        double standing_below);
 OccupancyGrid keep_component(const OccupancyGrid& grid, const Components& parts, std::uint32_t label);
 
 struct SectionProfile {

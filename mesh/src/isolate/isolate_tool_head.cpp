@@ -49,10 +49,12 @@ IsolatedTool isolate_tool_head(const CarvedHull& hull, const IsolationOptions& o
   // Clutter and shadows first, so that they do not widen the profile. With the stand's height
   // given, the tool stands on a stand, so the part kept is the one that reaches highest: a wide
   // box on the table, with the roof its silhouettes cannot carve away, can outweigh the tool and
-  // its stand.
+  // its stand. Only parts that reach down to the stand count: a tooth tip the carving cut loose
+  // floats above the rest.
   const Components all = connected_components(hull.occupancy);
   OccupancyGrid region =
-      keep_component(hull.occupancy, all, given ? highest_component(hull.occupancy, all, up) : largest_component(all));
+      keep_component(hull.occupancy, all, given ? highest_standing_component(hull.occupancy, all, up, options.stand_height_mm)
+                                        : largest_component(all));
   tool.components_dropped = all.size.size() - 2;
 
   const SectionProfile profile = section_profile(region, up);
