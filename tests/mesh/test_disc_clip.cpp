@@ -126,3 +126,27 @@ TEST(DiscClip, FindsNoCircleWithoutPointsAboveTheRoof) {
   EXPECT_FALSE(ttool::mesh::clip_to_tooth_circle(s.tool).has_value());
   EXPECT_EQ(s.tool.points.size(), points);
 }
+
+TEST(DiscClip, KeepsWhatReachesBeyondTheCircleAboveTheRoof) {
+  // A tooth at the top that the fit leaves out (4 mm beyond the others, as when the masks bit the
+  // rest of the rim): above the roof zone the outline is the silhouettes', so it stays.
+  BladeScan s = blade_scan();
+  std::vector<Eigen::Vector3d> spike;
+  for (double r = kTip - 2.0; r <= kTip + 4.0; r += 0.25)
+    for (double y = -0.5; y <= 0.5; y += 0.25)
+      for (const double x : {kHalfThick, -kHalfThick}) spike.emplace_back(kCentre.x() + x, kCentre.y() + y, kCentre.z() - r);
+  for (const auto& p : spike) {
+    s.tool.points.push_back(p);
+    s.tool.normals.emplace_back(p.x() > kCentre.x() ? 1 : -1, 0, 0);
+  }
+  const auto clip = ttool::mesh::clip_to_tooth_circle(s.tool);
+  ASSERT_TRUE(clip.has_value());
+  std::size_t spike_kept = 0;
+  double corner = 0.0;
+  for (const auto& p : s.tool.points) {
+    for (const auto& q : spike) spike_kept += (p - q).squaredNorm() == 0.0;
+    if (-p.z() <= kRoofTop) corner = std::max(corner, in_plane_radius(p, kCentre));
+  }
+  EXPECT_EQ(spike_kept, spike.size());
+  EXPECT_LT(corner, kTip + 4.0 + 0.3) << "the roof zone's corners are still clipped, mm from the axis";
+}

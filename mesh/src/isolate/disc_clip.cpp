@@ -1,6 +1,9 @@
 // The tip circle is fitted to the carved points themselves (before the wrap), in the plate's
 // mid-plane, so the corners are gone before the wrap closes the surface over them. The points of
 // the roof zone (from the cut to the roof trim's top) take no part in the fit: the corners are there.
+// Only there are points dropped: above it the outline is what the silhouettes carved, and where
+// their masks bit the rim the fit comes out small (on one capture 88.6 mm for a 95 mm blade) and
+// would cut teeth that the photos show.
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -26,13 +29,19 @@ std::optional<DiscClip> clip_to_tooth_circle(IsolatedTool& tool, double min_marg
   clip.tip_radius_mm = circle->radius;
   clip.tips = circle->tips;
   // Carved teeth are blunted unevenly (every view's mask rounds their tips a little), so the
-  // limit is the outermost tip the fit kept, not the median one: no tooth is cut.
-  clip.limit_mm = circle->outermost_tip + min_margin_mm;
+  // limit is the outermost tip the fit kept, not the median one, and never inside the farthest
+  // point above the roof zone: no tooth the silhouettes carved is cut.
+  double farthest = circle->outermost_tip;
+  for (const auto& p : outline) {
+    const Eigen::Vector3d d = p - clip.centre_mm;
+    farthest = std::max(farthest, (d - d.dot(plane.normal) * plane.normal).norm());
+  }
+  clip.limit_mm = farthest + min_margin_mm;
   const bool with_normals = tool.normals.size() == tool.points.size();
   std::size_t kept = 0;
   for (std::size_t i = 0; i < tool.points.size(); ++i) {
     const Eigen::Vector3d d = tool.points[i] - clip.centre_mm;
-    if ((d - d.dot(clip.normal) * clip.normal).norm() > clip.limit_mm) {
+    if (tool.points[i].dot(tool.up) <= above && (d - d.dot(clip.normal) * clip.normal).norm() > clip.limit_mm) {
       ++clip.points_dropped;
       continue;
     }

@@ -44,14 +44,15 @@ struct DiscClip {
   Eigen::Vector3d centre_mm = Eigen::Vector3d::Zero();  // the tip circle's centre, on the mid-plane
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   double tip_radius_mm = 0.0;   // median radius of the tips
-  double limit_mm = 0.0;        // points farther from the axis than this were dropped
+  double limit_mm = 0.0;        // points of the roof zone farther from the axis than this were dropped
   std::size_t tips = 0;
   std::size_t points_dropped = 0;
 };
-// Drops the points farther from the blade's axis than the outermost tip the circle fit kept, plus
-// `min_margin_mm`. The circle is fitted to the points above
-// the roof zone (IsolatedTool::roof_trim_top_height_mm) only. nullopt, and nothing changed, when no tip
-// circle is found (fewer than 3 tips).
+// Drops the points of the roof zone (up to IsolatedTool::roof_trim_top_height_mm, where the roof
+// trim left the stand's square corners) farther from the blade's axis than the outermost tip the
+// circle fit kept or the farthest point above the zone, plus `min_margin_mm`. The circle is fitted
+// to the points above the roof zone only. nullopt, and nothing changed, when no tip circle is
+// found (fewer than 3 tips).
 std::optional<DiscClip> clip_to_tooth_circle(IsolatedTool& tool, double min_margin_mm = 0.25);
 
 }  // namespace ttool::mesh
