@@ -193,14 +193,16 @@ TEST(Silhouette, AShadowOnPlainPaperIsToldFromTheObjectByTheOtherViews) {
 // match a grey table): where a low view sees the cylinder beyond the page, the table test alone
 // calls it table, and only the views that see the same space against the print keep it
 // (object_support).
-double missed_beyond_the_page(int support_min_views, std::size_t& pixels) {
-  const cv::Vec3b table(130, 120, 140);
+double missed_beyond_the_page(int support_min_views, std::size_t& pixels, const cv::Vec3b& table = {130, 120, 140},
+                              double tolerance = 45.0, bool learn_table_colours = true, double radius_mm = 8.0,
+                              const cv::Scalar& uniform_tool = cv::Scalar(-1, -1, -1)) {
   std::vector<mesh::SilhouetteView> views;
   std::vector<cv::Mat> beyond_page;
   mesh::BoardAppearance board;
   for (int i = 0; i < 12; ++i) {
     const auto camera = test::camera_looking_at_board(i % 2 ? 65.0 : 30.0, 30.0 * i, 300.0);
-    const auto scene = photograph(camera, 8.0, 70.0, 230.0, 30.0, table);
+    auto scene = photograph(camera, radius_mm, radius_mm > 10.0 ? 100.0 : 70.0, 230.0, 30.0, table);
+    if (uniform_tool[0] >= 0) scene.photo.setTo(uniform_tool, scene.truth);
     const auto bare = photograph(camera, 0.0, 0.0, 230.0, 30.0, table);
     views.push_back({scene.photo, scene.camera, scene.camera_from_world});
     // The cylinder's pixels in front of the table, not the page: where the bare photo shows the table.
@@ -210,8 +212,9 @@ double missed_beyond_the_page(int support_min_views, std::size_t& pixels) {
     board = scene.board;
   }
   mesh::SilhouetteOptions options;
-  options.table_colour_tolerance = 45.0;
+  options.table_colour_tolerance = tolerance;
   options.support_min_views = support_min_views;
+  options.learn_table_colours = learn_table_colours;
   const auto silhouettes = mesh::segment_silhouettes(views, board, mesh::default_capture_volume(board), options);
   double missed = 0.0;
   pixels = 0;
@@ -224,14 +227,35 @@ double missed_beyond_the_page(int support_min_views, std::size_t& pixels) {
 
 TEST(Silhouette, AToolOfTheTablesColourIsKeptBeyondThePageByTheViewsThatSeeItOnThePage) {
   std::size_t pixels = 0;
-  const double without = missed_beyond_the_page(0, pixels);
+  // The table's colours are off in the run without: the cylinder's darker half is far enough from
+  // this table's colour for them to keep it (0.40 missed with them, support off).
+  const double without = missed_beyond_the_page(0, pixels, {130, 120, 140}, 45.0, false);
   const double with = missed_beyond_the_page(mesh::SilhouetteOptions{}.support_min_views, pixels);
   std::cout << "cylinder pixels beyond the page missed: " << with << " with the page-seen support, " << without
             << " without, of " << pixels << "\n";
   ASSERT_GT(pixels, 2000u) << "the low views must see the cylinder against the table";
-  // Measured: 0.011 with, 0.96 without (0.20 with support_min_views 3: more space above the
+  // Measured: 0.0099 with, 0.94 without (0.20 with support_min_views 3: more space above the
   // cylinder is supported by the high views alone, and GrabCut then takes table colours as object).
   EXPECT_GT(without, 0.3) << "the table test alone must lose the cylinder, else this test proves nothing";
+  EXPECT_LT(with, 0.1);
+}
+
+// A wide tool of one uniform grey (a saw blade's face) before a lighter table, without the
+// page-seen support: the nearest views look at the table point behind the tool through the tool
+// too, see the same grey, and the table test calls it table. The table's own colours, seen where
+// nothing can stand, refuse the match.
+TEST(Silhouette, ViewsThatAgreeThroughTheToolAreNotTheTable) {
+  const cv::Vec3b table(200, 195, 190);
+  const cv::Scalar grey(150, 150, 150);
+  const double tolerance = mesh::SilhouetteOptions{}.table_colour_tolerance;
+  std::size_t pixels = 0;
+  const double without = missed_beyond_the_page(0, pixels, table, tolerance, false, 45.0, grey);
+  const double with = missed_beyond_the_page(0, pixels, table, tolerance, true, 45.0, grey);
+  std::cout << "cylinder pixels beyond the page missed: " << with << " with the table's colours, " << without
+            << " without, of " << pixels << "\n";
+  ASSERT_GT(pixels, 2000u) << "the low views must see the cylinder against the table";
+  // Measured: 0.0024 with, 1.0 without.
+  EXPECT_GT(without, 0.3) << "the views must agree through the cylinder, else this test proves nothing";
   EXPECT_LT(with, 0.1);
 }
 

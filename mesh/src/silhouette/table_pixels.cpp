@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 
+#include "table_colours.hpp"
 #include "ttool/mesh/silhouette.hpp"
 
 namespace ttool::mesh {
@@ -50,10 +52,13 @@ void mark_table_pixels(const std::vector<SilhouetteView>& views, const std::vect
     views[i].bgr.convertTo(image, CV_32FC3);
     cv::GaussianBlur(image, blurred[i], cv::Size(), options.table_blur_px);
   });
+  const PlaneDisc near_table = table_near_the_page(verdicts, rays);
   std::vector<cv::Mat> marked(views.size());
   tbb::parallel_for(std::size_t{0}, views.size(), [&](std::size_t a) {
     const std::vector<std::size_t> others = nearest_views(views, a, options.table_views);
     cv::Mat out = verdicts[a].clone();
+    std::optional<TableColours> table_colours;
+    if (options.learn_table_colours) table_colours.emplace(blurred[a], verdicts[a], rays[a], near_table);
     for (int v = 0; v < out.rows; ++v) {
       const auto* xy = rays[a].board_xy.ptr<cv::Vec2f>(v);
       const auto* inside = rays[a].in_volume.ptr<std::uint8_t>(v);
@@ -86,6 +91,7 @@ void mark_table_pixels(const std::vector<SilhouetteView>& views, const std::vect
           if ((disputed ? closely : agreeing) >= options.table_min_agreeing_views) break;
         }
         if (agreeing < options.table_min_agreeing_views) continue;
+        if (off_page && table_colours && !table_colours->table_like(colour[u])) continue;
         if (!off_page) {
           verdict[u] = kShadow;
         } else {

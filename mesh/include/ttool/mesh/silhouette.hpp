@@ -76,6 +76,11 @@ struct SilhouetteOptions {
   // The same test where the page-seen support disputes it: only a match within this is table.
   double disputed_table_tolerance = 2.0;
   double table_blur_px = 1.5;
+  // The table test's views may agree because they all look through the same uniform face of the
+  // tool at the table point behind it. With this on, an off-page pixel is table only when its
+  // colour is near one that the view shows of the table where nothing can stand (off the page,
+  // outside the capture volume's projection, near the page; table_colours.hpp).
+  bool learn_table_colours = true;
   // Off the page and inside the multi-view bound, a pixel the table test found blocked is
   // definite object when no table pixel lies within this many pixels; nearer ones are left to
   // GrabCut, whose colour models give a dark flight edge to a dark table (3 px + a 1 px erosion,
