@@ -7,6 +7,8 @@
 #include <cmath>
 #include <utility>
 
+#include "median.hpp"
+
 namespace ttool::mesh {
 
 namespace {
@@ -25,11 +27,6 @@ std::optional<std::pair<Eigen::Vector2d, double>> circle_fit(const std::vector<E
   const double r2 = solution(2) + solution.head<2>().squaredNorm();
   if (!solution.allFinite() || !(r2 > 0.0)) return std::nullopt;
   return std::make_pair(Eigen::Vector2d(solution.head<2>()), std::sqrt(r2));
-}
-
-double median_of(std::vector<double> values) {
-  std::nth_element(values.begin(), values.begin() + static_cast<long>(values.size() / 2), values.end());
-  return values[values.size() / 2];
 }
 
 }  // namespace

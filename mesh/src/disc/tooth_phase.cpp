@@ -9,6 +9,8 @@
 #include <cmath>
 #include <complex>
 
+#include "median.hpp"
+
 namespace ttool::mesh {
 
 namespace {
@@ -23,11 +25,6 @@ constexpr double kRayleighZ = 4.6; // tips in step by chance with p < 0.01
 constexpr double kHarmonicShare = 0.5;
 constexpr double kInStep = 0.5;    // mean resultant length of the tips' phases
 constexpr int kFewestTips = 6;
-
-double median_of(std::vector<double> values) {
-  std::nth_element(values.begin(), values.begin() + static_cast<long>(values.size() / 2), values.end());
-  return values[values.size() / 2];
-}
 
 double wrapped(double a) { return std::remainder(a, 2.0 * M_PI); }
 
@@ -118,19 +115,17 @@ std::optional<ToothPhase> tooth_phase(const TriangleMesh& mesh, const Eigen::Vec
   // A multiple of the tooth count puts the same tips in step too; the teeth are the fundamental.
   for (const Vote& v : votes)
     if (v.teeth < best.teeth && best.teeth % v.teeth == 0 && v.z() >= kHarmonicShare * best.z()) best = v;
-  if (best.tips == 0 || !(best.z() >= kRayleighZ)) return std::nullopt;
+  // Every vote has kFewestTips tips or more.
+  if (!(best.z() >= kRayleighZ)) return std::nullopt;
   const double in_step = std::abs(best.sum) / best.tips;
   if (!(in_step >= kInStep)) return std::nullopt;
-  const int teeth = best.teeth;
-  const int tips = best.tips;
-  const std::complex<double> vote = best.sum;
-  const double pitch = 2.0 * M_PI / teeth;
-  const double phase = std::arg(vote) / teeth;
+  const double pitch = 2.0 * M_PI / best.teeth;
+  const double phase = std::arg(best.sum) / best.teeth;
   ToothPhase result;
-  result.teeth = teeth;
+  result.teeth = best.teeth;
   result.angle_rad = wrapped(phase + std::round(wrapped(reference_rad - phase) / pitch) * pitch);
-  result.spread_rad = std::sqrt(-2.0 * std::log(in_step)) / teeth;
-  result.tips = tips;
+  result.spread_rad = std::sqrt(-2.0 * std::log(in_step)) / best.teeth;
+  result.tips = best.tips;
   return result;
 }
 

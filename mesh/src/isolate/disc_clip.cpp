@@ -31,17 +31,17 @@ std::optional<DiscClip> clip_to_tooth_circle(IsolatedTool& tool, double min_marg
   // Carved teeth are blunted unevenly (every view's mask rounds their tips a little), so the
   // limit is the outermost tip the fit kept, not the median one, and never inside the farthest
   // point above the roof zone: no tooth the silhouettes carved is cut.
-  double farthest = circle->outermost_tip;
-  for (const auto& p : outline) {
+  const auto off_axis = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector3d d = p - clip.centre_mm;
-    farthest = std::max(farthest, (d - d.dot(plane.normal) * plane.normal).norm());
-  }
+    return (d - d.dot(clip.normal) * clip.normal).norm();
+  };
+  double farthest = circle->outermost_tip;
+  for (const auto& p : outline) farthest = std::max(farthest, off_axis(p));
   clip.limit_mm = farthest + min_margin_mm;
   const bool with_normals = tool.normals.size() == tool.points.size();
   std::size_t kept = 0;
   for (std::size_t i = 0; i < tool.points.size(); ++i) {
-    const Eigen::Vector3d d = tool.points[i] - clip.centre_mm;
-    if (tool.points[i].dot(tool.up) <= above && (d - d.dot(clip.normal) * clip.normal).norm() > clip.limit_mm) {
+    if (tool.points[i].dot(tool.up) <= above && off_axis(tool.points[i]) > clip.limit_mm) {
       ++clip.points_dropped;
       continue;
     }

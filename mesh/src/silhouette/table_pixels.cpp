@@ -69,6 +69,8 @@ void mark_table_pixels(const std::vector<SilhouetteView>& views, const std::vect
         // Outside the volume's projection nothing can be object anyway.
         const bool off_page = verdict[u] == kOffPage;
         if ((!off_page && verdict[u] != kDarker) || !inside[u] || !std::isfinite(xy[u][0])) continue;
+        // A colour the table never shows here is no table, whatever the other views agree on.
+        if (off_page && table_colours && !table_colours->table_like(colour[u])) continue;
         const Eigen::Vector3d point(xy[u][0], xy[u][1], 0.0);
         // Where the page-seen support says the ray may be blocked, only a closer match is table:
         // a match within the plain tolerance leaves it to GrabCut (kTableColoured).
@@ -91,7 +93,6 @@ void mark_table_pixels(const std::vector<SilhouetteView>& views, const std::vect
           if ((disputed ? closely : agreeing) >= options.table_min_agreeing_views) break;
         }
         if (agreeing < options.table_min_agreeing_views) continue;
-        if (off_page && table_colours && !table_colours->table_like(colour[u])) continue;
         if (!off_page) {
           verdict[u] = kShadow;
         } else {
